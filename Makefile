@@ -70,7 +70,7 @@ export BOOK_HTML
 timed = TIMEFORMAT='[time] $(1): %1R s wall (%1U s user + %1S s sys)'; \
   echo "[step] $(1) (start $$(date +%T), load $$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null))"; time { $(2); }
 
-.PHONY: pdf help book test venv venv-stale assets assets-missing chromium lint \
+.PHONY: pdf help book book-build test venv venv-stale assets assets-missing chromium lint \
         test-unit test-notebooks test-notebooks-1 test-notebooks-2 book-after-nbval book-myst-pages test-book test-browser \
         test-side-by-side browser-tests clean distclean
 
@@ -97,13 +97,21 @@ venv-stale:
 # holds exactly the lock and nothing left over from an older one. The lock's last
 # line, `-e .` (for `pip install -r requirements.txt` on its own), is left to the
 # next step, which reinstalls the package alone when pyproject.toml changes.
+# The pins are installed by uv (pinned in the lock itself, installed first by pip):
+# `uv pip sync` installs exactly the lock in seconds where pip takes a minute, most of
+# which is compiling bytecode (uv leaves that to the first import; the derivation cache
+# step below imports the heavy packages once, before anything runs side by side). If uv
+# fails (no wheel for the platform, an index it cannot reach), pip installs the lock.
 $(DEPS_STAMP): requirements.txt $(VENV_FORCE)
 	@$(call timed,venv creation + pinned install,\
 	  rm -rf $(VENV) && \
 	  $(PYTHON) -m venv $(VENV) && \
 	  grep -v '^-e ' requirements.txt > $(VENV)/requirements-pins.txt && \
-	  $(VPY) -m pip install -q $$(grep -E '^(pip|setuptools|wheel)==' requirements.txt) && \
-	  $(VPY) -m pip install -q -r $(VENV)/requirements-pins.txt && \
+	  $(VPY) -m pip install -q $$(grep -E '^uv==' requirements.txt) && \
+	  { $(VENV)/bin/uv pip sync -q --python $(VPY) $(VENV)/requirements-pins.txt || \
+	    { echo "venv: uv pip sync failed: installing the lock with pip"; \
+	      $(VPY) -m pip install -q $$(grep -E '^(pip|setuptools|wheel)==' requirements.txt) && \
+	      $(VPY) -m pip install -q -r $(VENV)/requirements-pins.txt; }; } && \
 	  $(VPY) -m pip check && \
 	  touch $@)
 
@@ -149,7 +157,22 @@ chromium:
 # The notebooks that are not in the cache are executed first, BOOK_JOBS at a time
 # (scripts/execute_book.py: as myst-nb executes them, into its cache); the build then
 # executes none.
-book: venv assets
+# (The venv and the JavaScript assets are independent: made side by side.)
+# A book built, whole and checked, from the tree as it is now (scripts/book_stamp.py: a
+# digest of every file git tracks or would track, and the Python) is not built again, so
+# `make test` after `make book` does not rebuild it; BOOK_FORCE=1 builds anyway.
+BOOK_FORCE ?= 0
+book:
+	@$(MAKE) --no-print-directory -j2 --output-sync=target venv assets
+	@if [ "$(BOOK_FORCE)" != 1 ] && $(VPY) scripts/book_stamp.py check $(BOOK_HTML); then \
+	  echo "book: $(BOOK_HTML) was built and checked from this same tree (scripts/book_stamp.py): not built again (BOOK_FORCE=1 builds it)"; \
+	else \
+	  digest=$$($(VPY) scripts/book_stamp.py digest) && \
+	  $(MAKE) --no-print-directory book-build && \
+	  { [ "$$digest" = none ] || echo "$$digest" > $(BOOK_HTML)/.piezoavc-built-from; }; \
+	fi
+
+book-build:
 	@rm -rf $(BOOK_HTML)
 	@$(call timed,notebooks executed into the cache ($(BOOK_JOBS) at a time),\
 	  $(VPY) scripts/execute_book.py --jobs $(BOOK_JOBS))
@@ -168,7 +191,9 @@ pdf: chromium
 # mostly one process; the output of each is printed whole when it ends). nbval stores every
 # notebook it ran in the book's execution cache, and the book is built after it (executing
 # none); then the browser tests read the book.
-test: chromium venv assets
+# (Chromium, the venv and the JavaScript assets are independent: made side by side.)
+test:
+	@$(MAKE) --no-print-directory -j3 --output-sync=target chromium venv assets
 	@$(call timed,lint + unit tests + nbval then book build side by side,\
 	  $(MAKE) --no-print-directory -j$(TEST_JOBS) --output-sync=target WARMED=1 test-side-by-side)
 	@$(MAKE) --no-print-directory WARMED=1 browser-tests
@@ -199,8 +224,13 @@ test-unit: venv
 # Bokeh; their ipywidgets form is tested for every chapter's figure by tests/test_live.py),
 # and every notebook that passes is stored in the book's execution cache
 # (--nbval-book-cache, see conftest.py): `make book` after it executes none of them.
+# A notebook whose execution of this same source `make book` (or an earlier nbval run) has
+# already stored is judged from that execution, not executed again (conftest.py,
+# --nbval-reuse-book-cache): `make book` then `make test` executes each notebook once. On a
+# fresh clone (CI) the cache is empty and every notebook is executed; NBVAL_FRESH=1 forces it.
+NBVAL_FRESH ?= 0
 NBVAL := $(VPY) -m pytest --nbval-lax --nbval-current-env --nbval-cell-timeout=300 -p no:cacheprovider \
-  --nbval-book-cache=_build/.jupyter_cache
+  --nbval-book-cache=_build/.jupyter_cache $(if $(filter 1,$(NBVAL_FRESH)),,--nbval-reuse-book-cache)
 NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb)) $(sort $(wildcard book/*.ipynb))
 # alternate notebooks to each half (their run times are alike: 10-30 s each)
 NOTEBOOKS_1 := $(foreach i,$(shell seq 1 2 $(words $(NOTEBOOKS))),$(word $(i),$(NOTEBOOKS)))

@@ -30,6 +30,19 @@ stale) by ``scripts/sphinx_execution_key.py``, the same check the book build mak
 a notebook is stored only if the package's sources did not change during the run. A
 notebook with a failed or skipped cell, or run only in part (``-k``), is not stored: the
 book build then executes it itself. Without ``--nbval-book-cache`` nothing here acts.
+
+With ``--nbval-reuse-book-cache`` too (``make test``, unless ``NBVAL_FRESH=1``), a
+notebook that the cache already holds an execution of, made from this same source, is
+not executed a second time: ``make book`` followed by ``make test`` executes each
+notebook once. "The same source" is the cache's own test: the notebook's code cells
+(jupyter-cache's hash) and the fingerprint of the package (every file of ``piezoavc``),
+the lock, the Python and the files the chapters read (``scripts/sphinx_execution_key.py``);
+whatever differs, the notebook is executed. A stored execution exists only for a run in
+which every code cell ran without raising (``allow_errors: false`` in the book's own
+execution, a whole pass here), which is what nbval's lax mode asks of each cell; each
+cell's test still runs and fails if its stored outputs hold an error, or if the cell was
+not executed. The summary names every notebook judged this way. On a fresh clone (CI)
+the cache is empty and every notebook is executed.
 """
 
 from __future__ import annotations
@@ -47,14 +60,27 @@ ROOT = Path(__file__).resolve().parent
 OPTION = "--nbval-book-cache"
 
 
+REUSE_OPTION = "--nbval-reuse-book-cache"
+
+
 def pytest_addoption(parser):
-    parser.getgroup("nbval").addoption(
+    group = parser.getgroup("nbval")
+    group.addoption(
         OPTION,
         dest="nbval_book_cache",
         metavar="DIR",
         default=None,
         help="run the kernels as the book build does and store every notebook that passes "
         "in the book's jupyter-cache folder DIR (see the repository's conftest.py)",
+    )
+    group.addoption(
+        REUSE_OPTION,
+        dest="nbval_reuse_book_cache",
+        action="store_true",
+        default=False,
+        help=f"with {OPTION}: a notebook whose execution of this same source is already in the "
+        "cache (by `make book` or an earlier nbval run) is judged from that execution instead "
+        "of being executed again (see the repository's conftest.py)",
     )
 
 
@@ -93,6 +119,8 @@ class BookCache:
         self.notebooks: dict[str, _Notebook] = {}
         self.stored: list[str] = []
         self.not_stored: list[str] = []
+        self.reuse = bool(config.getoption("nbval_reuse_book_cache", False))
+        self.reused: list[str] = []
         # the kernels inherit this process's environment: they run as the book build's
         os.environ[BOOK_BUILD_ENV] = "1"
         self._patch(nbval_kernel.RunningKernel)
@@ -123,6 +151,74 @@ class BookCache:
     def pytest_unconfigure(self, config):
         self._running_kernel.get_message, self._running_kernel.execute_cell_input = self._originals
 
+    # -- a notebook whose execution of this source is in the cache ---------------------------
+    @pytest.hookimpl(trylast=True)
+    def pytest_collection_modifyitems(self, session, config, items):
+        if not self.reuse:
+            return
+        import nbformat
+        from jupyter_cache import get_cache
+        from nbval.plugin import IPyNbCell
+
+        by_file: dict = {}
+        for item in items:
+            if isinstance(item, IPyNbCell):
+                by_file.setdefault(item.parent, []).append(item)
+        if not by_file:
+            return
+        with self.key.locked(self.folder):
+            self._check_staleness()
+            cache = get_cache(str(self.folder))
+            for node, cells in by_file.items():
+                path = Path(str(node.fspath)).resolve()
+                try:
+                    record = cache.match_cache_notebook(nbformat.read(path, as_version=4))
+                except KeyError:
+                    continue
+                executed = cache.get_cache_bundle(record.pk).nb
+                self._judge_from_cache(node, cells, executed, record)
+                name = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
+                when = record.created.strftime("%H:%M:%S") if record.created else "?"
+                by = (record.data or {}).get("by", "the book's execution")
+                self.reused.append(f"{name} (stored {when} by {by})")
+
+    @staticmethod
+    def _judge_from_cache(node, cells, executed, record) -> None:
+        """Every cell of ``node`` tested on its stored execution; no kernel is started."""
+        code = [cell for cell in executed.cells if cell.cell_type == "code"]
+        node.judged_from_cache = True
+        node.setup = lambda: None
+        node.teardown = lambda: None
+
+        def runtest(item):
+            if item.cell_num >= len(code) or code[item.cell_num].source != item.cell.source:
+                raise AssertionError(
+                    f"the stored execution (cache record {record.pk}) does not hold this cell: "
+                    f"run with NBVAL_FRESH=1 (or remove {OPTION}'s folder)"
+                )
+            stored = code[item.cell_num]
+            errors = [o for o in stored.get("outputs", []) if o.get("output_type") == "error"]
+            if errors:
+                error = errors[0]
+                raise AssertionError(
+                    f"the stored execution of cell {item.cell_num} raised {error.get('ename')}: {error.get('evalue')}"
+                )
+            if stored.source.strip() and stored.get("execution_count") is None:
+                raise AssertionError(f"cell {item.cell_num} was not executed in the stored execution")
+
+        for item in cells:
+            item.runtest = runtest.__get__(item)
+
+    def _check_staleness(self) -> None:
+        """The build's staleness check: a cache made from other sources is emptied."""
+        app = SimpleNamespace(
+            config=SimpleNamespace(nb_execution_mode="cache", nb_execution_cache_path=str(self.folder)),
+            outdir=str(self.folder.parent / "html"),
+            srcdir=str(ROOT),
+        )
+        self.key.LOGGER = SimpleNamespace(info=lambda message: None)
+        self.key._invalidate_stale_cache(app)
+
     # -- one notebook's copy --------------------------------------------------------------
     def _state(self, item) -> _Notebook:
         key = item.parent.nodeid
@@ -141,7 +237,7 @@ class BookCache:
         outcome = yield
         from nbval.plugin import IPyNbCell
 
-        if not isinstance(item, IPyNbCell):
+        if not isinstance(item, IPyNbCell) or getattr(item.parent, "judged_from_cache", False):
             return
         report = outcome.get_result()
         state = self._state(item)
@@ -196,13 +292,7 @@ class BookCache:
         state.client.set_widgets_metadata()
         # one writer at a time (two nbval processes and execute_book.py may run side by side)
         with self.key.locked(self.folder):
-            app = SimpleNamespace(
-                config=SimpleNamespace(nb_execution_mode="cache", nb_execution_cache_path=str(self.folder)),
-                outdir=str(self.folder.parent / "html"),
-                srcdir=str(ROOT),
-            )
-            self.key.LOGGER = SimpleNamespace(info=lambda message: None)
-            self.key._invalidate_stale_cache(app)
+            self._check_staleness()
             cache = get_cache(str(self.folder))
             record = cache.add_nb_to_project(str(state.path))
             cache.cache_notebook_bundle(
@@ -224,3 +314,10 @@ class BookCache:
         )
         for line in self.not_stored:
             terminalreporter.write_line(f"nbval book cache: not stored: {line}")
+        if self.reused:
+            terminalreporter.write_line(
+                f"nbval book cache: {len(self.reused)} notebook(s) not executed again, each cell judged "
+                "from the stored execution of this same source (NBVAL_FRESH=1 executes them):"
+            )
+            for line in self.reused:
+                terminalreporter.write_line(f"  {line}")

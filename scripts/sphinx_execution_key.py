@@ -5,8 +5,8 @@ With ``execute_notebooks: cache`` myst-nb reuses a chapter's outputs from jupyte
 (``_build/.jupyter_cache``) while the chapter's code cells are unchanged, and executes
 only the chapters whose code changed. jupyter-cache looks at the notebook alone, but the
 outputs also follow from ``piezoavc``, the locked dependencies and the Python. This
-extension stores a fingerprint of those (every ``*.py`` of the imported ``piezoavc``,
-``requirements.txt``, the Python version) beside the cache, and empties the cache when it
+extension stores a fingerprint of those (every file of the imported ``piezoavc``, its
+data included, ``requirements.txt``, the files the chapters read, the Python version) beside the cache, and empties the cache when it
 differs, before any notebook is read: a cached output never outlives the code that made
 it. The outputs are always those of the book build (the kernels run in this process,
 where :mod:`piezoavc.live.sphinx` has set its environment variable).
@@ -31,11 +31,24 @@ LOGGER = logging.getLogger(__name__)
 STAMP = "piezoavc-fingerprint.txt"
 
 
+#: Files of the repository that chapters read when they run (chapter 11 turns the
+#: bibliography's keys into citations), relative to the source folder.
+READ_BY_CHAPTERS = ("references.bib",)
+
+
 def fingerprint(srcdir: Path) -> str:
-    """SHA-256 of piezoavc's sources, the lock and the Python version."""
+    """SHA-256 of piezoavc's files (sources and data, e.g. the stacks' CSV that
+    ``piezoavc.catalogue`` reads), the lock, the files of :data:`READ_BY_CHAPTERS` and the
+    Python version."""
     package = Path(importlib.util.find_spec("piezoavc").submodule_search_locations[0])
     digest = hashlib.sha256()
     digest.update(sources_fingerprint(package).encode() + b"\0")
+    for path in sorted(package.rglob("*")):
+        if path.is_file() and path.suffix not in (".py", ".pyc") and "__pycache__" not in path.parts:
+            digest.update(path.relative_to(package).as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
+    for name in READ_BY_CHAPTERS:
+        read = Path(srcdir) / name
+        digest.update(name.encode() + b"\0" + (read.read_bytes() if read.is_file() else b"missing") + b"\0")
     lock = srcdir / "requirements.txt"
     digest.update(lock.read_bytes() if lock.is_file() else b"no lock")
     digest.update(b"\0" + sys.version.encode())

@@ -14,6 +14,7 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -106,21 +107,45 @@ def _copy_package(tmp_path):
     return root
 
 
-def test_changed_expression_is_derived_again(tmp_path):
-    """Edit an expression in a copy of the package: the next process must derive it again."""
+@pytest.fixture(scope="module")
+def cold_copies(tmp_path_factory):
+    """A copy of the package and an empty cache: three processes derive the reduced law at
+    once (cold, concurrent writers), then a fourth reads it (warm). The runs are shared by
+    the two tests below, which check different facts of them; the listing of the cache is
+    taken before either test changes it."""
+    tmp_path = tmp_path_factory.mktemp("cold-copies")
     root = _copy_package(tmp_path)
     cache = tmp_path / "cache"
     env = _environment(cache, PYTHONPATH=str(root))
-    first = _run(REDUCED_LAW, env, cwd=tmp_path)
-    assert Path(first["file"]).resolve().is_relative_to(root.resolve())
-    again = _run(REDUCED_LAW, env, cwd=tmp_path)
-    assert first["sympy"] and not again["sympy"]  # the cache was filled and is used
+    processes = [
+        subprocess.Popen([sys.executable, "-c", REDUCED_LAW], stdout=subprocess.PIPE, text=True, env=env, cwd=tmp_path)
+        for _ in range(3)
+    ]
+    outputs = [json.loads(p.communicate(timeout=120)[0]) for p in processes]
+    listing = [(folder, sorted(p.name for p in folder.iterdir())) for folder in _key_folders(cache)]
+    warm = _run(REDUCED_LAW, env, cwd=tmp_path)
+    return SimpleNamespace(
+        root=root, cache=cache, env=env, cwd=tmp_path, processes=processes, outputs=outputs, listing=listing, warm=warm
+    )
+
+
+def test_changed_expression_is_derived_again(cold_copies):
+    """Edit an expression in a copy of the package: the next process must derive it again."""
+    root, cache, env = cold_copies.root, cold_copies.cache, cold_copies.env
+    outputs, again = cold_copies.outputs, cold_copies.warm
+    first = outputs[0]  # the three cold processes gave the same values (test below)
+    assert all(Path(o["file"]).resolve().is_relative_to(root.resolve()) for o in outputs)
+    # the cache was filled by a derivation (the first process to look found it empty) and is used
+    assert any(o["sympy"] for o in outputs) and not again["sympy"]
 
     source = root / "piezoavc" / "material.py"
     text = source.read_text()
     assert text.count("    epsbar = D_z.coeff(E_z)\n") == 1
     source.write_text(text.replace("    epsbar = D_z.coeff(E_z)\n", "    epsbar = 2 * D_z.coeff(E_z)\n"))
-    changed = _run(REDUCED_LAW, env, cwd=tmp_path)
+    try:
+        changed = _run(REDUCED_LAW, env, cwd=cold_copies.cwd)
+    finally:
+        source.write_text(text)
     assert changed["sympy"]
     cbar, ebar, epsbar = (float.fromhex(v) for v in first["values"])
     assert [float.fromhex(v) for v in changed["values"]] == [cbar, ebar, 2 * epsbar]
@@ -213,19 +238,13 @@ def test_cache_can_be_turned_off(reduced_numeric, monkeypatch, tmp_path):
     assert not (tmp_path / "cache").exists()
 
 
-def test_concurrent_cold_processes(tmp_path):
-    cache = tmp_path / "cache"
-    env = _environment(cache)
-    processes = [
-        subprocess.Popen([sys.executable, "-c", REDUCED_LAW], stdout=subprocess.PIPE, text=True, env=env)
-        for _ in range(3)
-    ]
-    outputs = [json.loads(p.communicate(timeout=120)[0]) for p in processes]
+def test_concurrent_cold_processes(cold_copies):
+    processes, outputs = cold_copies.processes, cold_copies.outputs
     assert all(p.returncode == 0 for p in processes)
     assert len({json.dumps(o["values"]) for o in outputs}) == 1
-    (folder,) = _key_folders(cache)
-    assert [p.name for p in folder.iterdir()] == ["piezoavc.material._reduced_numeric.py"]  # no temporary left
-    warm = _run(REDUCED_LAW, env)
+    ((_, names),) = cold_copies.listing
+    assert names == ["piezoavc.material._reduced_numeric.py"]  # no temporary left
+    warm = cold_copies.warm
     assert not warm["sympy"] and warm["values"] == outputs[0]["values"]
 
 

@@ -544,9 +544,11 @@ def test_design_beyond_the_field_is_reported_with_its_constraint():
     # Infeasible by construction: a 10 mm strut cannot hold a stack that strokes the support's
     # motion within the AC rating, |c2| V >= tan(Psi) |Delta| with |c2| V <= (ebar/cbar) E_ac L.
     req = dz.Requirements(hub_load=1000.0, target_db=6.0, length_limit=0.01)
-    result = dz.optimise(req, seed=0, **SMALL)
+    # No design is feasible: a tiny search reports the same facts as a longer one (which only
+    # lowers the violations of the design it returns; an infeasible one is not refined).
+    result = dz.optimise(req, seed=0, popsize=5, maxiter=10)
     assert not result.feasible and result.binding == ()
-    assert set(result.violations) <= set(dz.CONSTRAINTS)
+    assert set(result.violations) <= set(dz.CONSTRAINTS) and "actuator_field" in result.violations
     # The reported values are those of the returned design, re-evaluated.
     again = dz.evaluate(result.design, req).violations(0)
     assert again.keys() == result.violations.keys()

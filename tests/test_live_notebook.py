@@ -5,6 +5,7 @@ it (about 8 MB per figure otherwise). ``piezoavc.live.show`` sends it as a JavaS
 output and replaces that output by an empty one at once.
 """
 
+import copy
 import os
 
 import nbformat
@@ -15,10 +16,6 @@ from piezoavc.live.embed import BOOK_BUILD_ENV, MARKER, bokehjs_files
 CODE = "from piezoavc import live\nlive.show(live.stack_figure())\n"
 
 
-def _kernel_environment():
-    return {k: v for k, v in os.environ.items() if k != BOOK_BUILD_ENV}
-
-
 def _bokehjs_sample():
     """A stretch of the installed bokeh.min.js: present in any inlined copy of BokehJS."""
     core = next(iter(bokehjs_files().values())).read_text(encoding="utf-8")
@@ -27,34 +24,43 @@ def _bokehjs_sample():
 
 
 @pytest.fixture(scope="module")
-def messages():
-    """The IOPub messages of one cell that shows a live figure, outside the book build."""
-    jupyter_client = pytest.importorskip("jupyter_client")
-    # the "python3" kernel spec's "python" is replaced by this interpreter (jupyter_client)
-    manager = jupyter_client.KernelManager(kernel_name="python3")
-    manager.start_kernel(env=_kernel_environment())
-    client = manager.client()
-    client.start_channels()
+def executed(tmp_path_factory):
+    """One kernel, outside the book build, runs a cell that shows a live figure (as nbclient
+    executes a notebook): the cell's IOPub messages as they arrived, and the notebook with
+    the outputs nbclient built from them (what a saved notebook holds)."""
+    nbclient = pytest.importorskip("nbclient")
+
+    class Recording(nbclient.NotebookClient):
+        """nbclient's client, keeping every IOPub message of the cell that it processes."""
+
+        received: list
+
+        def process_message(self, msg, cell, cell_index):
+            self.received.append(copy.deepcopy(msg))
+            return super().process_message(msg, cell, cell_index)
+
+    notebook = nbformat.v4.new_notebook()
+    notebook.cells = [nbformat.v4.new_code_cell(CODE)]
+    notebook.metadata.kernelspec = {"display_name": "Python 3 (ipykernel)", "language": "python", "name": "python3"}
+    client = Recording(
+        notebook,
+        timeout=300,
+        kernel_name="python3",
+        resources={"metadata": {"path": str(tmp_path_factory.mktemp("live-notebook"))}},
+    )
+    client.received = []
+    previous = os.environ.pop(BOOK_BUILD_ENV, None)
     try:
-        client.wait_for_ready(timeout=120)
-        msg_id = client.execute(CODE)
-        received = []
-        while True:
-            message = client.get_iopub_msg(timeout=300)
-            if message["parent_header"].get("msg_id") != msg_id:
-                continue
-            received.append(message)
-            if message["msg_type"] == "status" and message["content"]["execution_state"] == "idle":
-                break
-        reply = client.get_shell_msg(timeout=60)
-        assert reply["content"]["status"] == "ok", reply["content"]
+        client.execute()  # raises CellExecutionError if the cell fails
     finally:
-        client.stop_channels()
-        manager.shutdown_kernel(now=True)
-    return [m for m in received if m["msg_type"] in ("display_data", "update_display_data", "error", "stream")]
+        if previous is not None:
+            os.environ[BOOK_BUILD_ENV] = previous
+    kinds = ("display_data", "update_display_data", "error", "stream")
+    return [m for m in client.received if m["msg_type"] in kinds], notebook
 
 
-def test_bokehjs_is_sent_then_replaced_before_the_figure(messages):
+def test_bokehjs_is_sent_then_replaced_before_the_figure(executed):
+    messages, _ = executed
     sample, _ = _bokehjs_sample()
     kinds = [m["msg_type"] for m in messages]
     assert kinds == ["display_data", "update_display_data", "display_data"], kinds
@@ -67,19 +73,8 @@ def test_bokehjs_is_sent_then_replaced_before_the_figure(messages):
     assert sample not in figure["data"]["text/html"]
 
 
-def test_saved_notebook_holds_no_bokehjs(tmp_path):
-    nbclient = pytest.importorskip("nbclient")
-    notebook = nbformat.v4.new_notebook()
-    notebook.cells = [nbformat.v4.new_code_cell(CODE)]
-    notebook.metadata.kernelspec = {"display_name": "Python 3 (ipykernel)", "language": "python", "name": "python3"}
-    previous = os.environ.pop(BOOK_BUILD_ENV, None)
-    try:
-        nbclient.NotebookClient(
-            notebook, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}
-        ).execute()
-    finally:
-        if previous is not None:
-            os.environ[BOOK_BUILD_ENV] = previous
+def test_saved_notebook_holds_no_bokehjs(executed):
+    _, notebook = executed
     saved = nbformat.writes(notebook)
     sample, core_size = _bokehjs_sample()
     assert sample not in saved

@@ -3,11 +3,13 @@ execution stores, and the search extension indexes math as typed words."""
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 
@@ -24,7 +26,7 @@ CELLS = [
 ]
 
 
-@pytest.fixture
+@pytest.fixture(scope="module")
 def folder():
     """A folder inside the repository (git-ignored ``_build/``): the repository's root
     conftest.py, which holds the plugin, applies to the notebooks under it only."""
@@ -44,6 +46,15 @@ def _notebook(path: Path) -> Path:
     return path
 
 
+def _failing_notebook(path: Path) -> Path:
+    nbformat = pytest.importorskip("nbformat")
+    notebook = nbformat.v4.new_notebook()
+    notebook.cells = [nbformat.v4.new_code_cell("x = 1"), nbformat.v4.new_code_cell("1 / 0")]
+    notebook.metadata.kernelspec = {"display_name": "Python 3 (ipykernel)", "language": "python", "name": "python3"}
+    nbformat.write(notebook, path)
+    return path
+
+
 def _outputs(notebook):
     """Code cells' outputs and counts, without the random display ids."""
     cells = []
@@ -57,23 +68,40 @@ def _outputs(notebook):
     return cells
 
 
-def test_nbval_stores_what_the_book_execution_stores(folder):
+@pytest.fixture(scope="module")
+def nbval_run(folder):
+    """One nbval process (as ``make test`` runs it) on a notebook that passes and one that
+    fails, both stored into one cache if they may be: each test below reads its facts of
+    the run (the outcome of every cell from ``-rA``, the plugin's summary, the cache)."""
     pytest.importorskip("nbval")
+    passing = _notebook(folder / "tiny.ipynb")
+    failing = _failing_notebook(folder / "fails.ipynb")
+    cache = folder / "_build" / ".jupyter_cache"
+    env = {k: v for k, v in os.environ.items() if k != "PIEZOAVC_LIVE_BOOK_BUILD"}
+    run = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-rA", "-p", "no:cacheprovider", "--nbval-lax", "--nbval-current-env",
+         f"--rootdir={ROOT}", "-c", str(ROOT / "pyproject.toml"), f"--nbval-book-cache={cache}",
+         str(passing), str(failing)],
+        capture_output=True, text=True, cwd=ROOT, env=env, timeout=300,
+    )  # fmt: skip
+    outcomes = {}  # (notebook file name, cell number): PASSED / FAILED / ...
+    for line in run.stdout.splitlines():
+        match = re.match(r"^(PASSED|FAILED|ERROR|SKIPPED|XFAIL|XPASS) \S*?([\w.-]+\.ipynb)::Cell (\d+)", line)
+        if match:
+            outcomes[match[2], int(match[3])] = match[1]
+    return SimpleNamespace(run=run, outcomes=outcomes, cache=cache, passing=passing, failing=failing)
+
+
+def test_nbval_stores_what_the_book_execution_stores(nbval_run):
     jupyter_cache = pytest.importorskip("jupyter_cache")
     import nbformat
     from jupyter_cache.executors.utils import single_nb_execution
 
-    tmp_path = folder
-
-    path = _notebook(tmp_path / "tiny.ipynb")
-    cache = tmp_path / "_build" / ".jupyter_cache"
-    env = {k: v for k, v in os.environ.items() if k != "PIEZOAVC_LIVE_BOOK_BUILD"}
-    run = subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--nbval-lax", "--nbval-current-env",
-         f"--rootdir={ROOT}", "-c", str(ROOT / "pyproject.toml"), f"--nbval-book-cache={cache}", str(path)],
-        capture_output=True, text=True, cwd=ROOT, env=env, timeout=300,
-    )  # fmt: skip
-    assert run.returncode == 0, run.stdout + run.stderr
+    run, path, cache = nbval_run.run, nbval_run.passing, nbval_run.cache
+    tmp_path = path.parent
+    # every code cell of the passing notebook passed (the failing notebook beside it fails)
+    cells = [(path.name, n) for n in range(len(CELLS))]
+    assert {cell: nbval_run.outcomes.get(cell) for cell in cells} == dict.fromkeys(cells, "PASSED"), run.stdout
     assert "1 notebook(s) stored" in run.stdout, run.stdout
     stored = jupyter_cache.get_cache(str(cache)).merge_match_into_notebook(nbformat.read(path, as_version=4))[1]
 
@@ -96,23 +124,20 @@ def test_nbval_stores_what_the_book_execution_stores(folder):
     assert result_cell[0] == 4 and result_cell[1][0]["data"]["text/plain"] == "[0, 1, 4, 9]"
 
 
-def test_a_failing_notebook_is_not_stored(folder):
-    tmp_path = folder
-    pytest.importorskip("nbval")
-    nbformat = pytest.importorskip("nbformat")
-    notebook = nbformat.v4.new_notebook()
-    notebook.cells = [nbformat.v4.new_code_cell("x = 1"), nbformat.v4.new_code_cell("1 / 0")]
-    notebook.metadata.kernelspec = {"display_name": "Python 3 (ipykernel)", "language": "python", "name": "python3"}
-    path = tmp_path / "fails.ipynb"
-    nbformat.write(notebook, path)
-    cache = tmp_path / "cache"
-    run = subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--nbval-lax", "--nbval-current-env",
-         f"--rootdir={ROOT}", "-c", str(ROOT / "pyproject.toml"), f"--nbval-book-cache={cache}", str(path)],
-        capture_output=True, text=True, cwd=ROOT, timeout=300,
-    )  # fmt: skip
+def test_a_failing_notebook_is_not_stored(nbval_run):
+    jupyter_cache = pytest.importorskip("jupyter_cache")
+    import nbformat
+
+    run, path = nbval_run.run, nbval_run.failing
     assert run.returncode != 0
-    assert "0 notebook(s) stored" in run.stdout and "cell 1 failed" in run.stdout, run.stdout
+    assert nbval_run.outcomes.get((path.name, 0)) == "PASSED", run.stdout
+    assert nbval_run.outcomes.get((path.name, 1)) == "FAILED", run.stdout
+    # only the passing notebook was stored; the failing one is named with its failed cell
+    assert "1 notebook(s) stored" in run.stdout, run.stdout
+    (line,) = [line for line in run.stdout.splitlines() if line.startswith("nbval book cache: not stored:")]
+    assert path.name in line and "cell 1 failed" in line, run.stdout
+    with pytest.raises(KeyError):
+        jupyter_cache.get_cache(str(nbval_run.cache)).merge_match_into_notebook(nbformat.read(path, as_version=4))
 
 
 def test_math_is_indexed_as_typed_words():

@@ -1,9 +1,12 @@
 """``python -m piezoavc``: every option honoured or refused; bad input is a one-line error, exit 2."""
 
+import contextlib
 import csv
+import io
 import math
 import subprocess
 import sys
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -14,6 +17,21 @@ FS, F0, F1 = 8.44e5, 6.238e5, 2.2e5  # N/m, the paper's rounded stiffnesses
 
 def run(*args):
     return subprocess.run([sys.executable, "-m", "piezoavc", *args], capture_output=True, text=True, timeout=300)
+
+
+def run_here(*args):
+    """``python -m piezoavc *args`` in this process (``main``, as ``__main__`` calls it): its exit
+    status and output, without a cold start per case. An exception that would end a process
+    with a traceback propagates and fails the test. (Real processes: the other tests here.)"""
+    from piezoavc.__main__ import main
+
+    stdout, stderr = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
+        try:
+            status = main(list(args))
+        except SystemExit as exit_:  # argparse's own refusals
+            status = exit_.code
+    return SimpleNamespace(returncode=status, stdout=stdout.getvalue(), stderr=stderr.getvalue())
 
 
 def refused(out, *words):
@@ -62,7 +80,11 @@ def test_constants_paper_prints_the_papers_values():
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(args, words):
-    refused(run(*args), *words)
+    refused(run_here(*args), *words)
+
+
+def test_bad_input_from_a_real_process_is_one_line_and_exit_2():
+    refused(run("response", "--r-min", "5", "--r-max", "1"), "--r-max", "--r-min")
 
 
 def test_options_are_mutually_exclusive_forcings():

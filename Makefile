@@ -214,8 +214,10 @@ book-myst-pages: venv
 lint: venv
 	@$(call timed,ruff check + ruff format --check,$(VPY) -m ruff check . && $(VPY) -m ruff format --check .)
 
+# At a lower priority (nice): when they share the cores with nbval, nbval is the longer
+# chain (nbval, then the book build and the PDF), and the unit tests fill what it leaves.
 test-unit: venv
-	@$(call timed,pytest tests,$(VPY) -m pytest tests)
+	@$(call timed,pytest tests,nice -n 10 $(VPY) -m pytest tests)
 
 # nbval in lax mode: every cell must run without error; outputs are compared
 # only for cells marked `# NBVAL_CHECK_OUTPUT`. Every notebook of the book: the

@@ -348,6 +348,27 @@ def test_kernel_figure_shades_the_unstable_gains():
     assert not any(b.get_visible() for b in kernel.bands)
 
 
+def test_kernel_sliders_drive_the_image_without_an_echo():
+    widgets = pytest.importorskip("ipywidgets")
+    kernel = KernelFigure(live.active_figure())
+    box = kernel.widget()
+    gain = next(w for w in box.children if isinstance(w, widgets.FloatSlider))
+    sent = []
+    gain._send = lambda msg, buffers=None: sent.append(msg)
+    before = bytes(kernel._image.value)
+    gain.set_state({"value": 30.0})  # what a message of the page does
+    assert kernel.values["gain"] == 30.0
+    assert bytes(kernel._image.value) != before and bytes(kernel._image.value) == kernel.png()
+    assert sent == [], "the page already shows the value it sent: no echo_update"
+    gain.value = 1e9  # set from Python: clamped and sent as an update
+    assert gain.value == gain.max and sent[-1] == {"method": "update", "state": {"value": gain.max}, "buffer_paths": []}
+    # ipywidgets' own slider would have echoed: the check above can fail
+    plain, echoed = widgets.FloatSlider(), []
+    plain._send = lambda msg, buffers=None: echoed.append(msg)
+    plain.set_state({"value": 2.0})
+    assert [m["method"] for m in echoed] == ["echo_update"]
+
+
 # --------------------------------------------------------------- JavaScript against NumPy
 
 

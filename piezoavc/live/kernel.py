@@ -8,11 +8,13 @@ PNG (``_png``: NumPy's "Sub" row filter and zlib at level 1: about 5 ms of CPU, 
 8-10 ms for Pillow's encoder at its fastest level, for files 5-10 % larger),
 shown by an ``ipywidgets.Image``. The text read-out and
 the limit badge are HTML widgets, not pixels. Sliders send values while dragging
-(``continuous_update``), so the figure follows the drag.
+(``continuous_update``), so the figure follows the drag, and the kernel does not echo
+those values back (:func:`_slider_class`): one message less per move.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import struct
 import zlib
@@ -49,9 +51,29 @@ def _png(rgba: np.ndarray) -> bytes:
     return (
         _PNG_SIGNATURE
         + _png_chunk(b"IHDR", header)
-        + _png_chunk(b"IDAT", zlib.compress(raw.tobytes(), 1))
+        + _png_chunk(b"IDAT", zlib.compress(raw, 1))  # the array's buffer: no copy to bytes
         + _png_chunk(b"IEND", b"")
     )
+
+
+@functools.cache
+def _slider_class(integer: bool):
+    """ipywidgets' IntSlider or FloatSlider whose ``value`` the kernel does not echo back.
+
+    ipywidgets 8 answers every value a slider sends with an ``echo_update`` message, which
+    reconciles several front ends showing the same widget. Dragging one slider, the page
+    already has its value: the echo is one more message per move through the server and the
+    websocket, and a redundant re-render of the slider in the page, queued before the new
+    image. ``echo_update=False`` (ipywidgets' own trait metadata) leaves it out; values set
+    from Python are still sent as ordinary updates.
+    """
+    import ipywidgets as widgets
+
+    kind = widgets.IntSlider if integer else widgets.FloatSlider
+    trait = kind.class_traits()["value"]
+    metadata = {key: item for key, item in trait.metadata.items() if key != "help"}
+    value = type(trait)(trait.default_value, help=trait.help).tag(**metadata, echo_update=False)
+    return type(kind.__name__, (kind,), {"value": value, "__doc__": kind.__doc__, "__module__": __name__})
 
 
 class KernelFigure:
@@ -230,7 +252,7 @@ class KernelFigure:
         sliders = []
         parameters = list(figure.parameters) + ([figure.readout] if figure.readout else [])
         for parameter in parameters:
-            kind = widgets.IntSlider if parameter.integer else widgets.FloatSlider
+            kind = _slider_class(parameter.integer)
             options = {} if parameter.integer else {"readout_format": f".{parameter.digits}f"}
             slider = kind(
                 value=self.values[parameter.name],

@@ -39,12 +39,17 @@ NOTEBOOK = {
     "nbformat": 4,
     "nbformat_minor": 5,
 }
-# Records when the figure's <img> gets a new image (performance.now(), in the page).
+# Records when the figure's <img> gets a new image (performance.now(), in the page), and
+# the time stamp of every pointer event the page receives (the browser's time of the input,
+# on the same clock): the pointer moves are timed from the test's side, before Playwright
+# sends them (the main figure), and from the page's side (printed beside it).
 WATCH = """() => {
   const img = document.querySelector(".jp-OutputArea img");
   window.__images = [];
+  window.__pointer = [];
   new MutationObserver(() => window.__images.push(performance.now()))
     .observe(img, {attributes: true, attributeFilter: ["src"]});
+  document.addEventListener("pointermove", (e) => window.__pointer.push(e.timeStamp), true);
   return img.getAttribute("src").length;
 }"""
 
@@ -149,6 +154,7 @@ def test_ipywidgets_sliders_drive_the_figure_in_jupyterlab(browser, lab):
         page.mouse.up()
         page.wait_for_timeout(1500)
         images = page.evaluate("window.__images")
+        pointer = page.evaluate("window.__pointer")
         after = page.locator(".jp-OutputArea img").first.get_attribute("src")
         texts = page.locator(".jp-OutputArea .widget-html-content").all_inner_texts()
     finally:
@@ -163,10 +169,19 @@ def test_ipywidgets_sliders_drive_the_figure_in_jupyterlab(browser, lab):
     assert not [url for url in missing if "/files/" in url or "nbextensions" in url], missing
     latencies = [min((t - m for t in images if t > m), default=float("nan")) for m in moves]
     latencies = [v for v in latencies if v == v]
+    # the same, from the time stamp of the first pointer event the page got after each move
+    events = [min((p for p in pointer if p > m), default=float("nan")) for m in moves]
+    in_page = [min((t - p for t in images if t > p), default=float("nan")) for p in events]
+    in_page = [v for v in in_page if v == v]
     print("JupyterLab 404s (its optional resources):", missing)
     line = (
         f"JupyterLab: {len(images)} images for {len(moves)} pointer moves; pointer move to new image "
         f"median {statistics.median(latencies):.0f} ms, max {max(latencies):.0f} ms"
     )
+    if in_page:
+        line += (
+            f" (from the pointer event's time stamp in the page: median {statistics.median(in_page):.0f} ms, "
+            f"max {max(in_page):.0f} ms)"
+        )
     TIMINGS.append(line)
     print(line)

@@ -1729,24 +1729,25 @@ class ArrayMargins(NamedTuple):
     crossover: np.ndarray
 
 
-def _rate_loop_response(omega, gain, phase_deg, passive_stiffness, F1, helicopter, tuning, lags, rolloff):
+def _rate_loop_response(omega, gain, coefficients, passive_stiffness, F1, m_r, C, tuning, lags, rolloff, lag=None):
     """``L H(i w) = F1 G(i w) H(i w) / (K0 - m_r w^2 + i C w)``, rows: loops, columns: ``omega`` (rad/s).
 
-    ``G`` the rate realisation (:func:`controller`, ``realisation="rate"``) of ``gain``,
-    ``phase_deg`` at ``tuning`` (rad/s): ``d0 + d1 s w_f / (s + w_f)``, ``w_f = rolloff tuning``.
+    ``G`` the rate realisation (:func:`controller`, ``realisation="rate"``) of ``gain`` with
+    the ``coefficients`` ``(d0, d1)`` (columns (loops, 1)) of :func:`rate_coefficients` at
+    ``tuning`` (rad/s): ``d0 + d1 s w_f / (s + w_f)``, ``w_f = rolloff tuning``. ``m_r`` (kg)
+    and ``C`` (N s/m): scalars, or columns (loops, 1) of each loop's helicopter. ``lag``: the
+    lags' response ``lags.response(omega)`` if already known.
     """
-    h = helicopter
-    m_r = h.M_H * h.M_F / (h.M_H + h.M_F)
-    d0, d1 = rate_coefficients(phase_deg, tuning, rolloff)
-    d0, d1 = np.asarray(d0, dtype=float)[:, None], np.asarray(d1, dtype=float)[:, None]
+    d0, d1 = coefficients
     s = 1j * omega
     if rolloff == math.inf:
         shape = d0 + d1 * s
     else:
         wf = rolloff * tuning
         shape = d0 + d1 * s * wf / (s + wf)
-    plant = passive_stiffness[:, None] - m_r * omega**2 + 1j * h.C * omega
-    return F1[:, None] * gain[:, None] * shape * lags.response(omega) / plant
+    plant = passive_stiffness[:, None] - m_r * omega**2 + 1j * C * omega
+    lag = lags.response(omega) if lag is None else lag
+    return F1[:, None] * gain[:, None] * shape * lag / plant
 
 
 def _regula_falsi(f, w0, w1, f0, f1, iterations: int = 6):
@@ -1847,18 +1848,49 @@ def margins_array(
         omega = LoopModel(helicopter=h, feedback="paper").omega
     tuning = _validate.positive("omega", omega, "rad/s")
     m_r = h.M_H * h.M_F / (h.M_H + h.M_F)
+    width = min(max(20.0 * h.C / (2.0 * math.sqrt(h.K * m_r)), 0.02), 0.5)
+    out = _margins_of_rows(gain, phase, K0, F1, m_r, h.C, width, tuning, lags, rolloff)
+    if len(shape) > 1:
+        out = ArrayMargins(*(np.reshape(v, shape) for v in out))
+    return out
+
+
+def _margins_of_rows(gain, phase, K0, F1, m_r, C, width, tuning, lags, rolloff) -> ArrayMargins:
+    """:func:`margins_array` of checked 1-D rows (loops). ``m_r`` (kg), ``C`` (N s/m) and the
+    relative ``width`` of the grid about the resonance: scalars (one helicopter), or one per
+    loop (each loop its own helicopter, as :func:`piezoavc.design.evaluate` needs for many
+    perturbed systems at once); the same arithmetic either way."""
+    per_row = np.ndim(m_r) > 0
+    if per_row:
+        m_r, C, width = (np.asarray(v, dtype=float) for v in (m_r, C, width))
     base = tuning * np.geomspace(1e-3, 1e3, 300)
     natural = np.sqrt(K0 / m_r)
-    width = min(max(20.0 * h.C / (2.0 * math.sqrt(h.K * m_r)), 0.02), 0.5)
-    local = natural[:, None] * (1.0 + width * np.linspace(-1.0, 1.0, 121))[None, :]
-    w_grid = np.sort(
-        np.concatenate([np.broadcast_to(base, (gain.size, base.size)), local, np.zeros((gain.size, 1))], axis=1), axis=1
+    spread = (width[:, None] if per_row else width) * np.linspace(-1.0, 1.0, 121)
+    local = natural[:, None] * (1.0 + spread if per_row else (1.0 + spread)[None, :])
+    zero = np.zeros((gain.size, 1))
+    parts = np.concatenate([np.broadcast_to(base, (gain.size, base.size)), local, zero], axis=1)
+    order = np.argsort(parts, axis=1)
+    w_grid = np.take_along_axis(parts, order, axis=1)  # each row sorted
+    # The lags' response on the grid: the common log-spaced part once, sorted as the grid.
+    lag = np.concatenate(
+        [np.broadcast_to(lags.response(base), (gain.size, base.size)), lags.response(local), lags.response(zero)],
+        axis=1,
     )
+    lag = np.take_along_axis(lag, order, axis=1)
+    # The realisation's coefficients, once per loop (each response below takes its rows).
+    d0, d1 = rate_coefficients(phase, tuning, rolloff)
+    d0, d1 = np.asarray(d0, dtype=float)[:, None], np.asarray(d1, dtype=float)[:, None]
 
-    def response(rows, w):
-        return _rate_loop_response(w, gain[rows], phase[rows], K0[rows], F1[rows], h, tuning, lags, rolloff)
+    def response(rows, w, lag=None):
+        if per_row:
+            mass, damping = m_r[rows][:, None], C[rows][:, None]
+        else:
+            mass, damping = m_r, C
+        return _rate_loop_response(
+            w, gain[rows], (d0[rows], d1[rows]), K0[rows], F1[rows], mass, damping, tuning, lags, rolloff, lag
+        )
 
-    L = response(slice(None), w_grid)
+    L = response(slice(None), w_grid, lag)
     rows = np.arange(gain.size)
 
     def exact(r_idx, w):
@@ -1907,8 +1939,6 @@ def margins_array(
         delay.min(axis=1),
         np.where(np.isfinite(pm[rows, k]), wc[rows, k], np.nan),
     )
-    if len(shape) > 1:
-        out = ArrayMargins(*(np.reshape(v, shape) for v in out))
     return out
 
 

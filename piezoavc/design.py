@@ -107,7 +107,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from functools import cache
+from functools import cache, lru_cache
 from types import MappingProxyType
 from typing import NamedTuple
 
@@ -652,11 +652,24 @@ def perturbed_requirements(requirements: Requirements, factors) -> Requirements:
     row = _checked_perturbations([factors])[0]
     values = dict(zip(PERTURBED_PARAMETERS, row))
     req = requirements
-    h, m = req.helicopter, req.material
+    h = req.helicopter
     helicopter = dataclasses.replace(h, **{name: getattr(h, name) * values[name] for name in ("K", "C", "M_H", "M_F")})
-    material = dataclasses.replace(m, **{name: getattr(m, name) * values[name] for name in ("c33", "e33", "eps33")})
+    material = _perturbed_material(req.material, tuple(values[name] for name in _MATERIAL_PERTURBED))
     return dataclasses.replace(
         req, helicopter=helicopter, zeta=None, omega=req.omega * values["omega"], material=material, perturbations=()
+    )
+
+
+#: The ceramic's constants a perturbation multiplies (together, as one material).
+_MATERIAL_PERTURBED = ("c33", "e33", "eps33")
+
+
+@cache
+def _perturbed_material(material: Material, factors: tuple) -> Material:
+    """``material`` with ``c33``, ``e33``, ``eps33`` multiplied by ``factors`` (kept per process: the
+    robust evaluation asks for the same few materials at every step of a search)."""
+    return dataclasses.replace(
+        material, **{name: getattr(material, name) * f for name, f in zip(_MATERIAL_PERTURBED, factors)}
     )
 
 
@@ -875,7 +888,9 @@ def _unit_hinge(joints: Joints):
     return hinge.rotational_stiffness, hinge.axial_compliance
 
 
-def _hardware(d: DesignArrays, req: Requirements) -> _Hardware:
+def _hardware(d: DesignArrays, req: Requirements, material: Material | None = None) -> _Hardware:
+    """The designs' hardware in ``req`` (with ``material`` instead of ``req.material`` if given)."""
+    material = req.material if material is None else material
     area = np.pi * d.diameter**2 / 4.0
     closes = d.b < 2.0 * d.a
     # Where the rhombus does not close, evaluate a closing stand-in (flagged by its constraint).
@@ -896,7 +911,7 @@ def _hardware(d: DesignArrays, req: Requirements) -> _Hardware:
         d.t_piezo,
         area,
         req.E_metal,
-        *material_values(req.material),
+        *material_values(material),
         a_eval,
         d.b,
         f_l,
@@ -904,7 +919,7 @@ def _hardware(d: DesignArrays, req: Requirements) -> _Hardware:
     )
     values = [np.asarray(v, dtype=float) * np.ones(d.a.shape) for v in values]
     spacer = METALS[req.spacer]
-    stack_mass = area * (d.n_piezo * d.t_piezo * req.material.density + (d.n_piezo + 1) * d.t_metal * spacer.density)
+    stack_mass = area * (d.n_piezo * d.t_piezo * material.density + (d.n_piezo + 1) * d.t_metal * spacer.density)
     link_mass = 4.0 * d.a * d.link_width * d.link_thickness * links.density  # mechanism.link_mass
     return _Hardware(*values, f_l, closes, area, stack_mass, link_mass, k_r)
 
@@ -930,7 +945,7 @@ def _static_forces(hw: _Hardware, d: DesignArrays, req: Requirements, G0, sensor
     ``G0`` is the loop's static gain times ``|G|`` (0 for the higher-harmonic controller).
     """
     h = req.helicopter
-    weight = _loadpath.support_load(h, 1.0)
+    weight = _weight(h)
     k_sensor = hw.Fs if sensor_open else hw.F0
     Ks = h.K + k_sensor + hw.F0 + hw.F1 * G0
     z = weight / Ks
@@ -1105,6 +1120,8 @@ def loop_margins(gain, phase_deg, K0, F1, requirements: Requirements) -> Margins
     )
     req = requirements
     g_c, eta_c = controller_setting(gain, phase, req)
+    if isinstance(req, _Cases):  # each loop in its own perturbed system (arrays of the cases)
+        return _case_margins(g_c, eta_c, K0, F1, req)
     m = margins_array(
         g_c,
         eta_c,
@@ -1212,7 +1229,7 @@ def controller_setting(gain, phase_deg, requirements: Requirements):
     >>> bool(abs(gain - 20.0) < 0.1), bool(abs(abs(phase) - 180.0) < 1.0)
     (True, True)
     """
-    lag = complex(requirements.lags.response(requirements.omega))
+    lag = _lag(requirements.lags, requirements.omega)
     G = np.asarray(gain, dtype=float) * np.exp(1j * np.deg2rad(np.asarray(phase_deg, dtype=float))) / lag
     return np.abs(G), np.degrees(np.angle(G))
 
@@ -1325,19 +1342,22 @@ def _realised_gain(d: DesignArrays, req: Requirements, omega) -> DesignArrays:
         if req.rolloff == math.inf
         else d0 + d1 * s * req.rolloff * req.omega / (s + req.rolloff * req.omega)
     )
-    G = g_c * shape * complex(req.lags.response(omega))
+    G = g_c * shape * _lag(req.lags, omega)
     return d._replace(gain=np.abs(G), phase_deg=np.degrees(np.angle(G)))
 
 
-def _evaluate_loop(d: DesignArrays, req: Requirements, fixed_preload=None, hw=None, with_loads=False):
-    """:func:`evaluate` in one system (``fixed_preload`` as in ``_loads``, ``hw`` as in ``_evaluate_hhc``)."""
+def _evaluate_loop(d: DesignArrays, req: Requirements, fixed_preload=None, hw=None, with_loads=False, margins=True):
+    """:func:`evaluate` in one system (``fixed_preload`` as in ``_loads``, ``hw`` as in ``_evaluate_hhc``).
+
+    ``margins=False`` skips the loop margins (nan, their constraint rows 1) for a caller that
+    replaces those rows (:func:`_robust`: a perturbed system's margins are the plant's at the
+    tuning frequency)."""
     h = req.helicopter
     hw = _hardware(d, req) if hw is None else hw
     G = d.gain * np.exp(1j * np.deg2rad(d.phase_deg))
     beta = (hw.Fs + hw.F0 + hw.F1 * G) / h.K
     x1, x2, a2 = (np.asarray(v) * np.ones(d.a.shape) for v in _response_numeric()(req.r, h.mu, h.zeta, beta))
-    a2_base = complex(_response_numeric()(req.r, h.mu, h.zeta, 0.0)[2])
-    reduction = 20.0 * np.log10(abs(a2_base) / np.abs(a2))
+    reduction = 20.0 * np.log10(_baseline_a2(req) / np.abs(a2))
     displacement = (x1 - x2) * req.hub_load / h.K
     potential = hw.phi_per_delta * displacement
     voltage = G * potential
@@ -1349,8 +1369,14 @@ def _evaluate_loop(d: DesignArrays, req: Requirements, fixed_preload=None, hw=No
     if sensor_open:
         from .control import LoopModel
 
-        model = LoopModel(helicopter=h, omega=req.omega, rolloff=req.rolloff)
-        g0 = np.vectorize(lambda eta: _loadpath.static_gain(float(eta), model))(eta_c)
+        def static_gains(real, eta):
+            model = LoopModel(helicopter=real.helicopter, omega=real.omega, rolloff=real.rolloff)
+            return np.vectorize(lambda e: _loadpath.static_gain(float(e), model))(eta)
+
+        if isinstance(req, _Cases):  # each case its own model (the rows of eta_c)
+            g0 = np.stack([static_gains(real, eta) for real, eta in zip(req.systems(), eta_c)])
+        else:
+            g0 = static_gains(req, eta_c)
         G0 = g_c * g0
     else:
         G0 = np.zeros(d.a.shape)
@@ -1367,7 +1393,10 @@ def _evaluate_loop(d: DesignArrays, req: Requirements, fixed_preload=None, hw=No
     )
     links = _link_checks(loads, d, req)
     drive = _drive(voltage, V_dc * req.load_path.load_factor_max, d, hw, req)
-    margins = loop_margins(d.gain, d.phase_deg, K0, hw.F1, req)
+    if margins:
+        margins = loop_margins(d.gain, d.phase_deg, K0, hw.F1, req)
+    else:
+        margins = Margins(*(np.full(d.a.shape, np.nan) for _ in Margins._fields))
     motion = np.abs(displacement) + hover
     play = _free_play(hw, d, req, displacement, device_dynamic, device_per_g, 2)
     joint = _joint_check(loads, hw, d, req, displacement)
@@ -1377,11 +1406,7 @@ def _evaluate_loop(d: DesignArrays, req: Requirements, fixed_preload=None, hw=No
             [
                 actuator_field / field_limit - 1.0,
                 sensor_field / req.ac_field_rating - 1.0,
-                req.gain_margin / margins.gain - 1.0,
-                np.where(np.isfinite(margins.phase_deg), 1.0 - margins.phase_deg / req.phase_margin_deg, -1.0)
-                if req.phase_margin_deg > 0
-                else -np.ones(d.a.shape),
-                np.where(np.isfinite(margins.delay), req.delay_margin / margins.delay - 1.0, -1.0),
+                *_margin_rows(margins, req, d.a.shape),
                 np.abs(1.0 + beta) - 1.0,
                 *common,
                 (req.target_db - reduction) / 20.0,
@@ -1596,7 +1621,7 @@ def _evaluate_hhc(d: DesignArrays, req: Requirements, estimate=None, fixed_prelo
         np.asarray(v, dtype=complex) * np.ones(d.a.shape) for v in _hhc_numeric()(w, h.M_H, h.M_F, K0, h.C, f_V)
     )
     z0 = z0_per_newton * req.hub_load
-    base = abs(complex(_response_numeric()(req.r, h.mu, h.zeta, 0.0)[2])) * req.hub_load / h.M_F
+    base = _baseline_a2(req) * req.hub_load / h.M_F
     # The target met with a 1e-9 relative margin, so that roundoff cannot miss it.
     if estimate is None:
         z_target = np.minimum(base, np.abs(z0)) * 10.0 ** (-req.target_db / 20.0) * (1.0 - 1e-9)
@@ -1623,7 +1648,7 @@ def _evaluate_hhc(d: DesignArrays, req: Requirements, estimate=None, fixed_prelo
     zero = np.zeros(d.a.shape)
     Ks, hover, per_g, device_per_g, _ = _static_forces(hw, d, req, zero, False)
     if not req.sensor_stack:  # the actuator alone: K + F_0
-        hover = _loadpath.support_load(h, 1.0) / (h.K + hw.F0)
+        hover = _weight(h) / (h.K + hw.F0)
         per_g = (hw.actuator_load_per_delta * hover, zero)
         device_per_g = (hw.F0 * hover, zero)
     loads = _loads(
@@ -1720,6 +1745,168 @@ ROBUST_CONSTRAINTS = (
 )
 
 
+class _CaseHelicopter(NamedTuple):
+    """The helicopters of many perturbed systems at once (arrays, one row per system), read as
+    :class:`~piezoavc.dynamics.Helicopter` is: the same derived quantities by the same formulas."""
+
+    M_H: np.ndarray
+    M_F: np.ndarray
+    K: np.ndarray
+    C: np.ndarray
+
+    @property
+    def omega_ref(self):
+        return np.sqrt(self.K / self.M_F)
+
+    @property
+    def C_ref(self):
+        return 2.0 * self.M_F * self.omega_ref
+
+    @property
+    def zeta(self):
+        return self.C / self.C_ref
+
+    @property
+    def mu(self):
+        return self.M_H / self.M_F
+
+
+class _Cases:
+    """The perturbed systems of ``requirements`` for the rows of ``factors``, all at once (internal).
+
+    Reads as the :class:`Requirements` that :func:`perturbed_requirements` makes of each row,
+    stacked: the helicopter's ``K``, ``C``, ``M_H``, ``M_F`` (a :class:`_CaseHelicopter`) and
+    the forcing ``omega`` are columns (rows, 1) that broadcast against designs tiled to
+    (rows, designs); every other field is ``requirements``'s. The ceramic's constants enter
+    through the designs' hardware only, which the caller computes per material
+    (:func:`_robust`), so ``material`` is not readable here. Each per-case scalar the
+    one-system code computes outside NumPy's arrays (the baseline's response, the lags at the
+    forcing) is computed per case with the same scalar code (:func:`_baseline_a2`, :func:`_lag`).
+    """
+
+    def __init__(self, requirements: Requirements, factors, omega=None):
+        f = np.asarray(factors, dtype=float)
+        column = {name: f[:, [i]] for i, name in enumerate(PERTURBED_PARAMETERS)}
+        h = requirements.helicopter
+        self._base = requirements
+        self.factors = f
+        self.helicopter = _CaseHelicopter(*(getattr(h, name) * column[name] for name in ("M_H", "M_F", "K", "C")))
+        self.omega = requirements.omega * column["omega"] if omega is None else omega
+        self._omega_given = omega is not None
+        self.perturbations = ()
+
+    def __getattr__(self, name):
+        if name.startswith("__") or name == "_base":
+            raise AttributeError(name)
+        if name == "material":
+            raise TypeError("the stacked cases carry no material: their hardware is computed per material")
+        return getattr(self._base, name)
+
+    @property
+    def r(self):
+        return self.omega / self.helicopter.omega_ref
+
+    def systems(self) -> list:
+        """Each case as its own :class:`Requirements` (:func:`perturbed_requirements`, at this forcing)."""
+        out = [perturbed_requirements(self._base, row) for row in self.factors]
+        if self._omega_given:
+            out = [real.with_(omega=float(w)) for real, w in zip(out, np.broadcast_to(self.omega, (len(out), 1))[:, 0])]
+        return out
+
+    def at_omega(self, omega: float) -> _Cases:
+        """The same systems with the forcing ``omega`` (rad/s, one for all)."""
+        return _Cases(self._base, self.factors, omega=omega)
+
+
+def _weight(h):
+    """The fuselage's weight across the support in hover (N): :func:`piezoavc.loadpath.support_load`."""
+    if isinstance(h, _CaseHelicopter):
+        return h.M_F * _loadpath.GRAVITY  # support_load's share * n * M_F * g with share = n = 1
+    return _loadpath.support_load(h, 1.0)
+
+
+def _lag(lags: LoopLags, omega):
+    """The lags' response at the forcing ``omega`` (rad/s): a complex, or per case (the same scalar code)."""
+    if np.ndim(omega) == 0:
+        return complex(lags.response(omega))
+    omega = np.asarray(omega, dtype=float)
+    return np.array([complex(lags.response(float(w))) for w in omega.ravel()]).reshape(omega.shape)
+
+
+def _baseline_a2(req) -> float | np.ndarray:
+    """``|a2|`` of the baseline helicopter (no device) at the forcing, in the paper's units; per case for
+    :class:`_Cases` (each by the one-system scalar code)."""
+    h = req.helicopter
+    response = _response_numeric()
+    if not isinstance(req, _Cases):
+        return abs(complex(response(req.r, h.mu, h.zeta, 0.0)[2]))
+    r, mu, zeta = np.broadcast_arrays(req.r, h.mu, h.zeta)
+    values = [
+        abs(complex(response(float(a), float(b), float(c), 0.0)[2]))
+        for a, b, c in zip(r.ravel(), mu.ravel(), zeta.ravel())
+    ]
+    return np.array(values).reshape(r.shape)
+
+
+def _margin_rows(margins: Margins, req, shape) -> list:
+    """The constraint rows ``gain_margin``, ``phase_margin``, ``delay_margin`` of :data:`CONSTRAINTS`."""
+    return [
+        req.gain_margin / margins.gain - 1.0,
+        np.where(np.isfinite(margins.phase_deg), 1.0 - margins.phase_deg / req.phase_margin_deg, -1.0)
+        if req.phase_margin_deg > 0
+        else -np.ones(shape),
+        np.where(np.isfinite(margins.delay), req.delay_margin / margins.delay - 1.0, -1.0),
+    ]
+
+
+def _case_margins(g_c, eta_c, K0, F1, req: _Cases) -> Margins:
+    """:func:`loop_margins` of loops each in its own system of ``req`` (the realisation tuned at one
+    ``req.omega``): :func:`piezoavc.control.margins_array` with the helicopter per loop."""
+    from .control import _margins_of_rows
+
+    if np.ndim(req.omega) != 0:
+        raise ValueError("the stacked margins need one tuning frequency omega for all cases")
+    h = req.helicopter
+    shape = np.shape(g_c)
+    m_r = h.M_H * h.M_F / (h.M_H + h.M_F)
+    width = np.minimum(np.maximum(20.0 * h.C / (2.0 * np.sqrt(h.K * m_r)), 0.02), 0.5)
+
+    def rows(v):
+        return np.ascontiguousarray(np.broadcast_to(v, shape), dtype=float).ravel()
+
+    m = _margins_of_rows(
+        rows(g_c),
+        rows(eta_c),
+        rows(np.maximum(K0, 1.0)),
+        rows(F1),
+        rows(m_r),
+        rows(h.C),
+        rows(width),
+        float(req.omega),
+        req.lags,
+        req.rolloff,
+    )
+    return Margins(*(np.reshape(v, shape) for v in m))
+
+
+def _tiled(d: DesignArrays, count: int) -> DesignArrays:
+    """The designs repeated for ``count`` systems: fields of shape (count, designs)."""
+    return DesignArrays(*(np.tile(np.asarray(v), (count, 1)) for v in d))
+
+
+def _nominal_requirements(req: Requirements) -> Requirements:
+    """``req`` without its perturbations (kept for the few requirements a search evaluates again and again)."""
+    try:
+        return _nominal_kept(req)
+    except TypeError:  # a field that cannot be hashed: not kept
+        return req.with_(perturbations=())
+
+
+@lru_cache(maxsize=16)
+def _nominal_kept(req: Requirements) -> Requirements:
+    return req.with_(perturbations=())
+
+
 def _robust(d: DesignArrays, req: Requirements, controller: str):
     """The nominal design, with its nominal controller, in every perturbed system of ``req``.
 
@@ -1731,58 +1918,64 @@ def _robust(d: DesignArrays, req: Requirements, controller: str):
     carries the largest preload any system needs (each system's compression recomputed
     with it), the amplifier is rated for the largest apparent power; every constraint of
     :data:`ROBUST_CONSTRAINTS` is the worst over the nominal and the perturbed systems.
+
+    The perturbed systems are evaluated together (:class:`_Cases`: the designs tiled over the
+    systems, the hardware computed once per perturbed material); element by element the
+    arithmetic is that of one system at a time.
     """
     names = HHC_CONSTRAINTS if controller == "hhc" else CONSTRAINTS
-    nominal_req = req.with_(perturbations=())
-    cases = [perturbed_requirements(req, row) for row in req.perturbations]
-    store = {}
-
-    def hardware(real):
-        # The hardware depends on the designs and the material only: once per material.
-        key = (real.material.c33, real.material.e33, real.material.eps33)
-        if key not in store:
-            store[key] = _hardware(d, real)
-        return store[key]
+    nominal_req = _nominal_requirements(req)
+    factors = np.array(req.perturbations)
+    count = len(factors)
+    columns = [PERTURBED_PARAMETERS.index(name) for name in _MATERIAL_PERTURBED]
+    per_material = {}
+    for row in factors:
+        key = tuple(row[columns])
+        if key not in per_material:
+            per_material[key] = _hardware(d, req, _perturbed_material(req.material, key))
+    case_hw = [per_material[tuple(row[columns])] for row in factors]
+    hw = _Hardware(*(np.stack(values) for values in zip(*case_hw)))
+    cases = _Cases(req, factors)
+    tiled = _tiled(d, count)
 
     if controller == "hhc":
-        base = _evaluate_hhc(d, nominal_req, hw=hardware(nominal_req), with_loads=True)
+        base = _evaluate_hhc(d, nominal_req, with_loads=True)
         estimate = _hhc_estimate(base[0])
-
-        def run(real):
-            return _evaluate_hhc(d, real, estimate, hw=hardware(real), with_loads=True)
-
+        ev, loads = _evaluate_hhc(tiled, cases, estimate, hw=hw, with_loads=True)
     else:
-        base = _evaluate_loop(d, nominal_req, hw=hardware(nominal_req), with_loads=True)
+        base = _evaluate_loop(d, nominal_req, with_loads=True)
         margin_rows = [names.index(n) for n in ("stability", "phase_margin", "delay_margin")]
+        realised = _realised_gain(tiled, req, cases.omega)
+        ev, loads = _evaluate_loop(realised, cases, hw=hw, with_loads=True, margins=False)
+        # The plant's margins: the nominal controller, tuned at the nominal forcing, in each system.
+        at_tuning = cases.at_omega(req.omega)
+        K0 = at_tuning.helicopter.K + hw.Fs + hw.F0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rows_ = np.stack(
+                _margin_rows(loop_margins(tiled.gain, tiled.phase_deg, K0, hw.F1, at_tuning), at_tuning, tiled.a.shape)
+            )
+        g = ev.constraints.copy()
+        g[margin_rows] = np.where(np.isnan(rows_), 1.0, rows_)
+        ev = ev._replace(constraints=g)
 
-        def run(real):
-            ev, loads = _evaluate_loop(_realised_gain(d, req, real.omega), real, hw=hardware(real), with_loads=True)
-            at_tuning = _evaluate_loop(d, real.with_(omega=req.omega), hw=hardware(real))  # the plant's margins
-            g = ev.constraints.copy()
-            g[margin_rows] = at_tuning.constraints[margin_rows]
-            return ev._replace(constraints=g), loads
-
-    runs = [base] + [run(real) for real in cases]
-    preload = np.max(np.stack([ev.preload for ev, _ in runs]), axis=0)
+    nominal, nominal_loads = base
+    preload = np.maximum(nominal.preload, ev.preload.max(axis=1))
     stress_row = names.index("compressive_stress")
     limit = req.load_path.compressive_stress_limit
-    table = []
-    for ev, loads in runs:
-        stress, frame_mass = _restressed(loads, preload, d, req)
-        g = ev.constraints.copy()
-        g[stress_row] = stress / limit - 1.0
-        table.append(g)
-    nominal, nominal_loads = base
+    nominal_g = nominal.constraints.copy()
+    nominal_g[stress_row] = _restressed(nominal_loads, preload, d, req)[0] / limit - 1.0
+    case_g = ev.constraints.copy()
+    case_g[stress_row] = _restressed(loads, preload, tiled, req)[0] / limit - 1.0
     rows = [i for i, n in enumerate(names) if n in ROBUST_CONSTRAINTS]
     fixed = [i for i in range(len(names)) if i not in rows]
-    per_case = np.stack(table[1:])
-    per_case[:, fixed] = table[0][fixed]
-    g = table[0].copy()
-    g[rows] = np.maximum(table[0][rows], per_case[:, rows].max(axis=0))
+    per_case = np.ascontiguousarray(np.moveaxis(case_g, 1, 0))  # (cases, constraints, designs)
+    per_case[:, fixed] = nominal_g[fixed]
+    g = nominal_g.copy()
+    g[rows] = np.maximum(nominal_g[rows], per_case[:, rows].max(axis=0))
     stress, frame_mass = _restressed(nominal_loads, preload, d, req)
-    apparent = np.max(np.stack([ev.apparent_power for ev, _ in runs]), axis=0)
+    apparent = np.maximum(nominal.apparent_power, ev.apparent_power.max(axis=0))
     amplifier = apparent / req.electrical.specific_power
-    reductions = np.stack([ev.reduction_db for ev, _ in runs[1:]])
+    reductions = ev.reduction_db
     row = names.index("convergence" if controller == "hhc" else "stability")
     reductions = np.where(
         per_case[:, row] >= 0.0 if controller == "hhc" else per_case[:, row] > 0.0, np.nan, reductions
@@ -2052,6 +2245,9 @@ def _optimise_once(req: Requirements, seed, popsize, maxiter, tol, refine, x0, h
     names, skip = (HHC_CONSTRAINTS, _HHC_BY_CONSTRUCTION) if hhc else (CONSTRAINTS, _BY_CONSTRUCTION)
     kept = [i for i, name in enumerate(names) if name not in skip]
     count = [0]
+    last = [None]
+    # The evaluations of the latest points: the objective and the constraints ask for the same
+    # points (the population, and SLSQP's finite differences of both at the same steps).
     memo = {}
 
     def run(x):
@@ -2059,10 +2255,13 @@ def _optimise_once(req: Requirements, seed, popsize, maxiter, tol, refine, x0, h
         squeeze = x.ndim == 1
         x = x.reshape(len(bounds), -1)
         key = x.tobytes()
-        if key not in memo:
-            memo.clear()
-            memo[key] = judge(to_designs(x, req), req)
+        if key != last[0]:  # a new point asked for (counted as one evaluation per design)
+            last[0] = key
             count[0] += x.shape[1]
+        if key not in memo:
+            if len(memo) >= 64:
+                del memo[next(iter(memo))]
+            memo[key] = judge(to_designs(x, req), req)
         return memo[key], squeeze
 
     def objective(x):

@@ -1907,6 +1907,50 @@ def _nominal_kept(req: Requirements) -> Requirements:
     return req.with_(perturbations=())
 
 
+#: Above this many perturbed systems :func:`_robust` evaluates them together (:class:`_Cases`).
+_STACKED_CASES = 16
+
+
+@lru_cache(maxsize=4096)
+def _case_systems(nominal: Requirements, row: tuple) -> tuple:
+    """``(real, real at the nominal forcing)``: the perturbed system of ``row`` (:func:`perturbed_requirements`)
+    and the same with the nominal forcing, kept per process (the search asks for the same few at every step)."""
+    real = perturbed_requirements(nominal, row)
+    return real, real.with_(omega=nominal.omega)
+
+
+class _CaseRuns(NamedTuple):
+    """The fields of per-system evaluations that :func:`_robust` combines, stacked over the systems
+    (axis 1 of ``constraints`` and ``preload``, axis 0 of the others)."""
+
+    constraints: np.ndarray
+    preload: np.ndarray
+    apparent_power: np.ndarray
+    reduction_db: np.ndarray
+
+
+class _CaseEnds(NamedTuple):
+    """The stacks' static ends and dynamic amplitudes (``_Loads.ends``), stacked over the systems."""
+
+    ends: tuple
+
+
+def _stacked_runs(runs) -> tuple:
+    """``(evaluation, loads)`` pairs of one system each, as the stacked evaluation's fields."""
+    evs, loads = [e for e, _ in runs], [l_ for _, l_ in runs]
+    ev = _CaseRuns(
+        np.stack([e.constraints for e in evs], axis=1),
+        np.stack([e.preload for e in evs], axis=1),
+        np.stack([e.apparent_power for e in evs]),
+        np.stack([e.reduction_db for e in evs]),
+    )
+    ends = tuple(
+        tuple(np.stack([l_.ends[k][j] for l_ in loads]) for j in range(len(loads[0].ends[k])))
+        for k in range(len(loads[0].ends))
+    )
+    return ev, _CaseEnds(ends)
+
+
 def _robust(d: DesignArrays, req: Requirements, controller: str):
     """The nominal design, with its nominal controller, in every perturbed system of ``req``.
 
@@ -1919,9 +1963,12 @@ def _robust(d: DesignArrays, req: Requirements, controller: str):
     with it), the amplifier is rated for the largest apparent power; every constraint of
     :data:`ROBUST_CONSTRAINTS` is the worst over the nominal and the perturbed systems.
 
-    The perturbed systems are evaluated together (:class:`_Cases`: the designs tiled over the
-    systems, the hardware computed once per perturbed material); element by element the
-    arithmetic is that of one system at a time.
+    The hardware is computed once per perturbed material. More than :data:`_STACKED_CASES`
+    systems (the check of a design in all the corners) are evaluated together
+    (:class:`_Cases`: the designs tiled over the systems): element by element the same
+    arithmetic as one system at a time, except that NumPy's vectorised loops may round a
+    complex product of broadcast arrays in the last bit. Fewer (the search's sub-problems,
+    whose path a last-bit change could steer) are evaluated one at a time.
     """
     names = HHC_CONSTRAINTS if controller == "hhc" else CONSTRAINTS
     nominal_req = _nominal_requirements(req)
@@ -1934,28 +1981,50 @@ def _robust(d: DesignArrays, req: Requirements, controller: str):
         if key not in per_material:
             per_material[key] = _hardware(d, req, _perturbed_material(req.material, key))
     case_hw = [per_material[tuple(row[columns])] for row in factors]
-    hw = _Hardware(*(np.stack(values) for values in zip(*case_hw)))
-    cases = _Cases(req, factors)
-    tiled = _tiled(d, count)
+    stacked = count > _STACKED_CASES
+    if stacked:
+        hw = _Hardware(*(np.stack(values) for values in zip(*case_hw)))
+        cases = _Cases(req, factors)
+        tiled = _tiled(d, count)
+    else:
+        systems = [_case_systems(nominal_req, tuple(row)) for row in req.perturbations]
+    margin_rows = (
+        [names.index(n) for n in ("stability", "phase_margin", "delay_margin")] if controller == "loop" else []
+    )
+
+    def plant_margins(real_at, hw_, d_):
+        # The plant's margins: the nominal controller, tuned at the nominal forcing, in the system.
+        K0 = real_at.helicopter.K + hw_.Fs + hw_.F0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rows_ = np.stack(
+                _margin_rows(loop_margins(d_.gain, d_.phase_deg, K0, hw_.F1, real_at), real_at, d_.a.shape)
+            )
+        return np.where(np.isnan(rows_), 1.0, rows_)
 
     if controller == "hhc":
         base = _evaluate_hhc(d, nominal_req, with_loads=True)
         estimate = _hhc_estimate(base[0])
-        ev, loads = _evaluate_hhc(tiled, cases, estimate, hw=hw, with_loads=True)
+        if stacked:
+            ev, loads = _evaluate_hhc(tiled, cases, estimate, hw=hw, with_loads=True)
+        else:
+            ev, loads = _stacked_runs(
+                [_evaluate_hhc(d, real, estimate, hw=h_, with_loads=True) for (real, _), h_ in zip(systems, case_hw)]
+            )
+    elif not stacked:
+        base = _evaluate_loop(d, nominal_req, with_loads=True)
+        runs = []
+        for (real, real_at), h_ in zip(systems, case_hw):
+            e, l_ = _evaluate_loop(_realised_gain(d, req, real.omega), real, hw=h_, with_loads=True, margins=False)
+            g = e.constraints.copy()
+            g[margin_rows] = plant_margins(real_at, h_, d)
+            runs.append((e._replace(constraints=g), l_))
+        ev, loads = _stacked_runs(runs)
     else:
         base = _evaluate_loop(d, nominal_req, with_loads=True)
-        margin_rows = [names.index(n) for n in ("stability", "phase_margin", "delay_margin")]
         realised = _realised_gain(tiled, req, cases.omega)
         ev, loads = _evaluate_loop(realised, cases, hw=hw, with_loads=True, margins=False)
-        # The plant's margins: the nominal controller, tuned at the nominal forcing, in each system.
-        at_tuning = cases.at_omega(req.omega)
-        K0 = at_tuning.helicopter.K + hw.Fs + hw.F0
-        with np.errstate(divide="ignore", invalid="ignore"):
-            rows_ = np.stack(
-                _margin_rows(loop_margins(tiled.gain, tiled.phase_deg, K0, hw.F1, at_tuning), at_tuning, tiled.a.shape)
-            )
         g = ev.constraints.copy()
-        g[margin_rows] = np.where(np.isnan(rows_), 1.0, rows_)
+        g[margin_rows] = plant_margins(cases.at_omega(req.omega), hw, tiled)
         ev = ev._replace(constraints=g)
 
     nominal, nominal_loads = base
@@ -1965,7 +2034,7 @@ def _robust(d: DesignArrays, req: Requirements, controller: str):
     nominal_g = nominal.constraints.copy()
     nominal_g[stress_row] = _restressed(nominal_loads, preload, d, req)[0] / limit - 1.0
     case_g = ev.constraints.copy()
-    case_g[stress_row] = _restressed(loads, preload, tiled, req)[0] / limit - 1.0
+    case_g[stress_row] = _restressed(loads, preload, tiled if stacked else d, req)[0] / limit - 1.0
     rows = [i for i, n in enumerate(names) if n in ROBUST_CONSTRAINTS]
     fixed = [i for i in range(len(names)) if i not in rows]
     per_case = np.ascontiguousarray(np.moveaxis(case_g, 1, 0))  # (cases, constraints, designs)

@@ -39,6 +39,7 @@ its multi-parameter results move to :func:`piezoavc.uncertainty.study`.
 from __future__ import annotations
 
 import dataclasses
+from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
@@ -158,7 +159,15 @@ def nominal(constants="paper", helicopter: Helicopter = Helicopter()) -> Nominal
 
 def _material_ratio(parameter: str, delta: float) -> np.ndarray:
     """Relative change of (F^s, F_0, F_1) when one PZT-5H constant changes by ``delta``."""
-    return _materials_ratio({parameter: delta})
+    return _material_ratio_kept(parameter, float(delta))
+
+
+@lru_cache(maxsize=4096)
+def _material_ratio_kept(parameter: str, delta: float) -> np.ndarray:
+    # Kept per process (read-only): the sensitivity sweeps ask for the same few changes at every gain.
+    ratio = _materials_ratio({parameter: delta})
+    ratio.setflags(write=False)
+    return ratio
 
 
 def _materials_ratio(deltas) -> np.ndarray:
@@ -202,6 +211,18 @@ def perturbed(parameter: str, delta: float, design: Nominal):
     else:
         mass = mass * (1.0 + delta)
     return h, feedback, omega, mass
+
+
+@lru_cache(maxsize=4096)
+def _optimum_gain_kept(feedback, helicopter: Helicopter) -> float:
+    # Kept per process: a sweep over the design gain asks for the same perturbed systems at every gain.
+    return optimum_gain(feedback, helicopter)
+
+
+@lru_cache(maxsize=4096)
+def _baseline_a2_kept(r: float, helicopter: Helicopter):
+    # The baseline's a2 at r, kept per process as _optimum_gain_kept.
+    return active_response(r, system="baseline", helicopter=helicopter).a2
 
 
 def _reduction(baseline, controlled):
@@ -262,12 +283,12 @@ def active_sensitivity(
     for index, delta in np.ndenumerate(deltas):
         h, feedback, omega, _ = perturbed(parameter, float(delta), design)
         r = omega / h.omega_ref
-        optimum[index] = optimum_gain(feedback, h)
+        optimum[index] = _optimum_gain_kept(feedback, h)
         net[index] = h.K + feedback.Fs + feedback.F0 - feedback.F1 * gain
         # At exactly |G*| the net stiffness is zero: a pole at s = 0, marginal, not stable.
         stable[index] = net[index] > 1e-9 * (h.K + feedback.Fs + feedback.F0)
         if stable[index]:
-            base = active_response(r, system="baseline", helicopter=h).a2
+            base = _baseline_a2_kept(r, h)
             with_loop = active_response(r, gain, 180.0, constants=feedback, helicopter=h).a2
             reduction[index] = _reduction(base, with_loop)
         else:

@@ -1609,6 +1609,15 @@ def actuator_demand(
     return Demand(np.abs(u), field, field / hhc.field_amplitude_limit(), mechanism.tan_psi * elongation, elongation)
 
 
+@cache
+def _nominal_stack_constants():
+    """The paper's stack's constants (:func:`piezoavc.stack.stack_constants`), kept per process:
+    :func:`perturbed` scales them for every draw of a study."""
+    from .stack import Stack, stack_constants
+
+    return stack_constants(Stack())
+
+
 def perturbed(airframe: Airframe, factors: dict, devices: Devices | None = None):
     """``(airframe, devices)`` with factors on the shared uncertain parameters of
     :data:`piezoavc.uncertainty.PARAMETERS` (``K``, ``C``: strut stiffness and damping;
@@ -1632,7 +1641,7 @@ def perturbed(airframe: Airframe, factors: dict, devices: Devices | None = None)
     """
     from . import uncertainty
     from .mechanism import Mechanism, actuator_force_per_volt, feedback_stiffness
-    from .stack import Stack, StackConstants, stack_constants
+    from .stack import StackConstants
 
     devices = Devices("hhc") if devices is None else devices
     factors = dict(factors)
@@ -1650,7 +1659,7 @@ def perturbed(airframe: Airframe, factors: dict, devices: Devices | None = None)
         fuselage_mass=airframe.fuselage_mass * f["M_F"],
         fuselage_inertia=tuple(i * f["M_F"] for i in airframe.fuselage_inertia),
     )
-    nominal = stack_constants(Stack())
+    nominal = _nominal_stack_constants()
     if "a1" in f:
         ratio = np.array([f[name] for name in StackConstants._fields])
     else:

@@ -664,7 +664,7 @@ def perturbed_requirements(requirements: Requirements, factors) -> Requirements:
 _MATERIAL_PERTURBED = ("c33", "e33", "eps33")
 
 
-@cache
+@lru_cache(maxsize=4096)
 def _perturbed_material(material: Material, factors: tuple) -> Material:
     """``material`` with ``c33``, ``e33``, ``eps33`` multiplied by ``factors`` (kept per process: the
     robust evaluation asks for the same few materials at every step of a search)."""

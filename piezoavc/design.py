@@ -1053,6 +1053,22 @@ class _Drive(NamedTuple):
     amplifier_mass: np.ndarray  # kg
 
 
+def _plainly_valid(C, V, w, t, surface) -> bool:
+    """Whether :func:`piezoavc.electrical.drive` and ``temperature_rise`` would accept these arrays."""
+    return bool(
+        np.all(np.isfinite(C))
+        and np.all(C > 0.0)
+        and np.all(np.isfinite(V))
+        and np.all(V >= 0.0)
+        and np.all(np.isfinite(w))
+        and np.all(w > 0.0)
+        and np.all(np.isfinite(t))
+        and np.all((t >= 0.0) & (t < 1.0))
+        and np.all(np.isfinite(surface))
+        and np.all(surface > 0.0)
+    )
+
+
 def _drive(voltage, dc_voltage, d: DesignArrays, hw: _Hardware, req: Requirements) -> _Drive:
     """The actuator stack's drive (:func:`piezoavc.electrical.drive`), heating
     (:func:`piezoavc.electrical.temperature_rise` over ``pi D L``) and the amplifier's
@@ -1060,15 +1076,24 @@ def _drive(voltage, dc_voltage, d: DesignArrays, hw: _Hardware, req: Requirement
     :func:`piezoavc.electrical.amplifier_rating`)."""
     capacitance = hw.capacitance  # piezoavc.stack.capacitance_free
     V = np.abs(voltage)
-    drive = _electrical.drive(capacitance, V, req.omega, req.loss_tangent)
-    current = np.asarray(drive.current) * np.ones(d.a.shape)
-    dissipated = np.asarray(drive.dissipated_power) * np.ones(d.a.shape)
+    C, w, t = (np.asarray(v, dtype=float) for v in (capacitance, req.omega, req.loss_tangent))
+    surface = math.pi * d.diameter * d.length
+    h_s = req.electrical.heat_transfer_coefficient
+    if _plainly_valid(C, V, w, t, surface):
+        # electrical.drive and electrical.temperature_rise without their checks (met): the same arithmetic.
+        C_, V_, w_, t_ = np.broadcast_arrays(C, V, w, t)
+        values = _electrical._drive_numeric()(C_, V_, w_, t_)
+        current = np.asarray(values[0], dtype=float) * np.ones(C_.shape) * np.ones(d.a.shape)
+        dissipated = np.asarray(values[2], dtype=float) * np.ones(C_.shape) * np.ones(d.a.shape)
+        if not (np.all(np.isfinite(dissipated)) and h_s > 0.0):
+            _electrical.temperature_rise(dissipated, surface, h_s)  # raises, saying what is wrong
+        heat = np.asarray(dissipated / (np.asarray(h_s, dtype=float) * surface)) * np.ones(d.a.shape)
+    else:  # the checked functions say what is wrong
+        drive = _electrical.drive(capacitance, V, req.omega, req.loss_tangent)
+        current = np.asarray(drive.current) * np.ones(d.a.shape)
+        dissipated = np.asarray(drive.dissipated_power) * np.ones(d.a.shape)
+        heat = np.asarray(_electrical.temperature_rise(dissipated, surface, h_s)) * np.ones(d.a.shape)
     peak = req.bias_field * d.t_piezo + np.abs(dc_voltage) + V
-    heat = np.asarray(
-        _electrical.temperature_rise(
-            dissipated, math.pi * d.diameter * d.length, req.electrical.heat_transfer_coefficient
-        )
-    ) * np.ones(d.a.shape)
     apparent = peak * current
     return _Drive(current, apparent, dissipated, heat, apparent / req.electrical.specific_power)
 
@@ -1820,9 +1845,8 @@ class _Cases:
 
 def _weight(h):
     """The fuselage's weight across the support in hover (N): :func:`piezoavc.loadpath.support_load`."""
-    if isinstance(h, _CaseHelicopter):
-        return h.M_F * _loadpath.GRAVITY  # support_load's share * n * M_F * g with share = n = 1
-    return _loadpath.support_load(h, 1.0)
+    # support_load(h, 1.0) without its checks: share * n * M_F * g with share = n = 1 (exact).
+    return h.M_F * _loadpath.GRAVITY
 
 
 def _lag(lags: LoopLags, omega):
@@ -2441,28 +2465,42 @@ def aris_mass_for_reduction(
     >>> mass.shape, bool(0.0 < mass[0] < 1.0)  # kg
     ((1,), True)
     """
-    from scipy.optimize import brentq
-
-    from .dynamics import passive_response
-    from .robustness import optimum_absorber_mass
-
     targets = _validate.finite_array("target_db", target_db, unit="dB")
     req = requirements
-    h = req.helicopter
-    base = abs(complex(_response_numeric()(req.r, h.mu, h.zeta, 0.0)[2]))
-
-    def reduction(mass):
-        return 20.0 * np.log10(base / abs(complex(passive_response(req.r, mass, lever_ratio, h).a2)))
-
-    best = optimum_absorber_mass(req.r, h, lever_ratio)
-    peak = reduction(best)
     out = np.full(targets.shape, np.nan)
     for index, target in np.ndenumerate(targets):
-        if target <= 0.0:
-            out[index] = 0.0
-        elif target <= peak:
-            out[index] = brentq(lambda m: reduction(m) - target, 0.0, best, xtol=1e-12)
+        out[index] = _aris_mass(float(target), float(req.r), req.helicopter, float(lever_ratio))
     return out
+
+
+@lru_cache(maxsize=256)
+def _aris_peak(r: float, h: Helicopter, lever_ratio: float) -> tuple:
+    """``(anti-resonance mass (kg), its reduction (dB))`` of :func:`aris_mass_for_reduction`, kept per
+    process (the fronts of several hub loads ask for the same: the ARIS does not depend on the load)."""
+    from .robustness import optimum_absorber_mass
+
+    best = optimum_absorber_mass(r, h, lever_ratio)
+    return best, _aris_reduction(best, r, h, lever_ratio)
+
+
+def _aris_reduction(mass, r: float, h: Helicopter, lever_ratio: float):
+    from .dynamics import passive_response
+
+    base = abs(complex(_response_numeric()(r, h.mu, h.zeta, 0.0)[2]))
+    return 20.0 * np.log10(base / abs(complex(passive_response(r, mass, lever_ratio, h).a2)))
+
+
+@lru_cache(maxsize=1024)
+def _aris_mass(target: float, r: float, h: Helicopter, lever_ratio: float) -> float:
+    """One target of :func:`aris_mass_for_reduction` (kept per process as :func:`_aris_peak`)."""
+    from scipy.optimize import brentq
+
+    if target <= 0.0:
+        return 0.0
+    best, peak = _aris_peak(r, h, lever_ratio)
+    if target > peak:
+        return math.nan
+    return brentq(lambda m: _aris_reduction(m, r, h, lever_ratio) - target, 0.0, best, xtol=1e-12)
 
 
 def rigid_reduction_db(requirements: Requirements = Requirements()) -> float:

@@ -221,9 +221,12 @@ class Visits:
         source = (self.book / page_path).read_text(encoding="utf-8")
         visit = Visit(page_path, scheme, self.server, source, len(LIVE_MARKER.findall(source)))
         kinds = list(dict.fromkeys(LIVE_MARKER.findall(source)))
+        # (a check's module may not be collected: `pytest tests_browser/test_live_figures.py`
+        # alone registers no page check of test_pages.py)
         wanted = [
             (name, kind)
             for name in ORDER
+            if name in CHECKS
             for kind in (kinds if CHECKS[name][1] else [None])
             if (name, page_path, scheme, kind) in WANTED
         ]

@@ -57,6 +57,30 @@ const interp = (x, xs, ys) => {
 };
 """
 
+# A read-out or badge Div's new text, written into the Div's element in the page. Setting
+# ``div.text`` makes BokehJS build the Div's element again and lay out the whole figure
+# (the column, the sliders, the plot's axes: ``LayoutDOMView.rerender`` ->
+# ``compute_layout`` of the root), which took most of a slider move's redraw. Here the
+# model's ``text`` is set without the change event (so that it always holds what the page
+# shows) and only the text of the Div's element is replaced; the browser lays out that
+# element in its next frame, and if its size changes (one more line) BokehJS's resize
+# observer lays the figure out again, as before. An unchanged text is not written. Where
+# the Div has no view (the document's first callbacks; no BokehJS, as in the tests run by
+# Node) or the text holds TeX, which BokehJS typesets, the text is set as usual.
+_SET_TEXT = """
+const set_text = (div, text) => {
+  if (div.text === text) return;
+  const view = typeof Bokeh === "undefined" || Bokeh.index == null ? null : Bokeh.index.find_one(div);
+  if (view == null || view.markup_el == null || div.render_as_text || typeof view.contains_tex_string !== "function"
+      || view.contains_tex_string(text)) {
+    div.text = text;
+    return;
+  }
+  div.setv({text}, {silent: true});
+  view.markup_el.innerHTML = text;
+};
+"""
+
 
 @cache
 def js_model(builder):
@@ -292,6 +316,7 @@ def render(figure: LiveFigure, **given):
     )
     compute = f"""
 {_HELPERS}
+{_SET_TEXT}
 {function.source}
 {gather}
 const CURVES = {curves};
@@ -341,9 +366,9 @@ shade.visible = reached !== null && !bands.some(b => b.visible);
     texts = (
         invalid
         + f"""
-readout.text = {head} + {parts} + ".";
-status.text = reached === null ? '<span class="piezoavc-ok">within the model\\'s limits</span>'
-  : '<span class="piezoavc-limit" style="background:{COLORS["unstable"]};border-left:4px solid {COLORS["limit"]};padding:2px 6px">⚠ ' + text + '</span>';
+set_text(readout, {head} + {parts} + ".");
+set_text(status, reached === null ? '<span class="piezoavc-ok">within the model\\'s limits</span>'
+  : '<span class="piezoavc-limit" style="background:{COLORS["unstable"]};border-left:4px solid {COLORS["limit"]};padding:2px 6px">⚠ ' + text + '</span>');
 """
     )
     # The read-out and the limit badge follow the drag (issue 17): the fast callback, which

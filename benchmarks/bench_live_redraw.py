@@ -237,12 +237,12 @@ def main(argv=None) -> None:
                 )
                 for page_path, kind in pages:
                     page = context.new_page()
-                    page.goto(f"{url}/{page_path}", wait_until="load")
+                    page.goto(f"{url}/{page_path}", wait_until="load", timeout=120_000)
                     page.wait_for_function(
                         "(kind) => window.Bokeh && Bokeh.documents.some(d => d.get_model_by_name(kind + '-figure'))"
                         " && [...Bokeh.index.all_views()].length > 0",
                         arg=kind,
-                        timeout=30000,
+                        timeout=120_000,
                     )
                     tag = page.evaluate(js["INSTALL"], kind)
                     page.evaluate(js["SET_AND_READ"], [tag["values"], ["x"]])

@@ -51,6 +51,16 @@ class Layer(NamedTuple):
     density: float | None
 
 
+@cache
+def _layer_kinds(metal_spacers: bool, first_layer: str, n_layers: int) -> tuple[str, ...]:
+    """:meth:`Stack.layer_kinds`, cached on the three fields it depends on (a pure function
+    of them; the robustness study builds thousands of stacks of the same geometry)."""
+    if not metal_spacers:
+        return ("piezo",) * n_layers
+    other = "piezo" if first_layer == "metal" else "metal"
+    return tuple(first_layer if i % 2 == 0 else other for i in range(n_layers))
+
+
 @dataclass(frozen=True)
 class Stack:
     """Geometry and materials of a piezo stack (SI units).
@@ -258,10 +268,7 @@ class Stack:
     def layer_kinds(self) -> tuple[str, ...]:
         """Kind of each of the ``n_layers`` metal and piezo layers from z = 0 upwards,
         alternating from ``first_layer`` (all piezo without metal spacers)."""
-        if not self.metal_spacers:
-            return ("piezo",) * self.n_layers
-        other = "piezo" if self.first_layer == "metal" else "metal"
-        return tuple(self.first_layer if i % 2 == 0 else other for i in range(self.n_layers))
+        return _layer_kinds(self.metal_spacers, self.first_layer, self.n_layers)
 
     @property
     def n_metal(self) -> int:

@@ -1047,7 +1047,11 @@ def added_stiffness(
 
 
 def _added_stiffness(gain, phase_deg, system, feedback: FeedbackStiffness) -> np.ndarray:
-    G = complex_gain(gain, phase_deg)
+    return _added_stiffness_of_gain(complex_gain(gain, phase_deg), system, feedback)
+
+
+def _added_stiffness_of_gain(G, system, feedback: FeedbackStiffness) -> np.ndarray:
+    """:func:`_added_stiffness` for the complex gain ``G`` of :func:`complex_gain`."""
     if system == "baseline":
         return np.zeros_like(G)
     if system == "sensor":

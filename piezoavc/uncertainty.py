@@ -47,7 +47,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import _validate, hhc
-from .dynamics import Helicopter, active_response, optimum_gain, passive_response
+from .dynamics import Helicopter, active_response, optimum_gain
 from .material import PZT5H
 from .stack import Stack, StackConstants, stack_constants
 
@@ -370,7 +370,10 @@ def evaluate(factors, omega_factor=1.0, design: Design | None = None) -> Compari
     >>> round(abs(complex(r.hhc_eigenvalue[0])), 12)   # exact estimate: lambda = 1 - alpha
     0.5
     """
-    from .control import LoopModel, spectral_abscissa
+    from . import _loop
+    from . import control as _control
+    from . import dynamics as _dynamics
+    from .control import LoopModel, controller
 
     design = globals()["design"]() if design is None else design
     factors = _validate.finite_array("factors", factors, positive_only=True)
@@ -387,17 +390,37 @@ def evaluate(factors, omega_factor=1.0, design: Design | None = None) -> Compari
         np.empty(n),
     )
     baseline = np.empty(n, dtype=complex)
+    # Everything that does not depend on the draw is validated and built once: the complex
+    # gains of the three responses, the controller (tuned at the nominal forcing in
+    # every draw) and the lambdified response functions. Each draw then calls the same
+    # numerical kernels as active_response, passive_response and spectral_abscissa with the
+    # same arguments, one draw at a time (scalar arithmetic, bit-identical to those calls).
+    loop_gain = _dynamics.complex_gain(_dynamics._gain_array(design.gain), _dynamics._phase_array(180.0))
+    zero_gain = _dynamics.complex_gain(_dynamics._gain_array(0.0), _dynamics._phase_array(0.0))
+    active, passive = _dynamics._active_numeric(), _dynamics._passive_numeric()
+    lever = _validate.finite_array("lever_ratio", LEVER_RATIO, positive_only=True).item()
+    nominal = design.plant
+    ctrl = controller(180.0, LoopModel(helicopter=nominal.helicopter, feedback=nominal.feedback, omega=nominal.omega))
+    abscissa_gain = _control._check_gain(design.gain)
+
+    def a2(r, h, feedback, G, system):
+        beta = _dynamics._added_stiffness_of_gain(G, system, feedback) / h.K
+        return complex(active(r, r * r, h.mu, h.zeta, beta.item())[3])
+
     for i in range(n):
         plant, mass = perturbed_plant(factors[i], omega_factor[i], design)
-        h = plant.helicopter
-        r = plant.omega / h.omega_ref
-        base = complex(active_response(r, system="baseline", helicopter=h).a2)
-        loop = complex(active_response(r, design.gain, 180.0, constants=plant.feedback, helicopter=h).a2)
-        stacks = complex(active_response(r, 0.0, 0.0, constants=plant.feedback, helicopter=h).a2)
-        aris = complex(passive_response(r, mass, LEVER_RATIO, h).a2)
-        abscissa[i] = spectral_abscissa(
-            design.gain, 180.0, LoopModel(helicopter=h, feedback=plant.feedback, omega=design.plant.omega)
+        h, feedback = plant.helicopter, plant.feedback
+        r = _validate.finite_array("r", plant.omega / h.omega_ref, positive_only=True).item()
+        base = a2(r, h, feedback, zero_gain, "baseline")
+        loop = a2(r, h, feedback, loop_gain, "sensor+actuator")
+        stacks = a2(r, h, feedback, zero_gain, "sensor+actuator")
+        mu2 = (_validate.finite_array("absorber_mass", mass, nonnegative=True) / h.M_F).item()
+        aris = complex(passive(r, r * r, h.mu, mu2, h.zeta, lever)[3])
+        reduced_mass = h.M_H * h.M_F / (h.M_H + h.M_F)
+        poles = np.linalg.eigvals(
+            _loop.assemble(abscissa_gain, ctrl, reduced_mass, h.K + feedback.Fs + feedback.F0, h.C, feedback.F1)
         )
+        abscissa[i] = float(np.max(poles[np.lexsort((poles.imag, poles.real))].real))
         paper_db[i] = hhc.reduction_db(base, loop)
         aris_db[i] = hhc.reduction_db(base, aris)
         stacks_db[i] = hhc.reduction_db(base, stacks)

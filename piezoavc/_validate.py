@@ -45,7 +45,12 @@ def _unit(unit: str) -> str:
     return f", in {unit}" if unit else ""
 
 
+_PLAIN_REALS = (float, int, np.float64)  # exact types: bool (a subclass of int) is not among them
+
+
 def _real_scalar(name: str, value, requirement: str, unit: str) -> float:
+    if type(value) in _PLAIN_REALS:  # the common case, without the slow ABC check below
+        return float(value)
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, Real):
         raise ParameterTypeError(
             f"{name} must be {requirement}{_unit(unit)}; got {show(value)} of type {type(value).__name__}"

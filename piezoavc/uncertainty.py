@@ -39,6 +39,7 @@ and its reduction is ``nan``.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import itertools
 import math
 from dataclasses import dataclass, field
@@ -305,6 +306,13 @@ def material_ratio(c33=1.0, e33=1.0, eps33=1.0) -> np.ndarray:
     return np.array(stack_constants(Stack(material=material))) / _NOMINAL_FE
 
 
+@functools.cache
+def _default_stack() -> Stack:
+    """One ``Stack()`` shared by the perturbed plants (frozen, so sharing it is safe; the
+    plant's field default would build, and validate, a new equal one for every draw)."""
+    return Stack()
+
+
 def perturbed_plant(row, omega_factor, design: Design) -> tuple[hhc.Plant, float]:
     """The real system: ``(plant, absorber mass in kg)`` for factors ``row`` on :data:`PARAMETERS`.
 
@@ -337,7 +345,11 @@ def perturbed_plant(row, omega_factor, design: Design) -> tuple[hhc.Plant, float
     ratio = material_ratio(*(values[name] for name in MATERIAL_PARAMETERS))
     constants = StackConstants(*(np.array(c0) * ratio))
     plant = hhc.Plant(
-        helicopter=h, constants=constants, mechanism=design.plant.mechanism, omega=design.plant.omega * omega_factor
+        helicopter=h,
+        constants=constants,
+        mechanism=design.plant.mechanism,
+        omega=design.plant.omega * omega_factor,
+        stack=_default_stack(),
     )
     return plant, design.absorber_mass * values["M_A"]
 

@@ -207,6 +207,8 @@ PLAUSIBLE = {
 def plausible(name: str, value, unit: str = "", key: str | None = None, stacklevel: int = 3) -> None:
     """Warn (:class:`PhysicalRangeWarning`) if ``value`` lies outside :data:`PLAUSIBLE` for its field."""
     low, high, unit_ = PLAUSIBLE[key or name]
+    if type(value) in _PLAIN_REALS and low <= float(value) <= high:  # a plain number in range: no array
+        return
     array = np.asarray(value, dtype=float)
     if array.size and (np.any(array < low) or np.any(array > high)):
         import warnings

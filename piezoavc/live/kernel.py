@@ -9,7 +9,7 @@ PNG (``_png``: NumPy's "Sub" row filter and zlib at level 1: about 5 ms of CPU, 
 shown by an ``ipywidgets.Image``. The text read-out and
 the limit badge are HTML widgets, not pixels. Sliders send values while dragging
 (``continuous_update``), so the figure follows the drag, and the kernel does not echo
-those values back (:func:`_slider_class`): one message less per move.
+those values back (``_slider_class``): one message less per move.
 """
 
 from __future__ import annotations

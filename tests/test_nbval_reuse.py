@@ -4,7 +4,7 @@ source is in the book's cache is judged from it, and executed when anything diff
 The notebook below raises in its second cell if it is run. The cache is given, by hand, an
 "execution" of it with clean outputs: judged from the cache it passes (so it was not run),
 an error output stored in a cell fails that cell's test, and without the option, or with a
-cache made from other sources, the notebook is executed and fails.
+cache made from other sources, it is not judged from the cache.
 """
 
 import os
@@ -32,76 +32,81 @@ def folder():
     shutil.rmtree(path, ignore_errors=True)
 
 
-def _notebooks(folder: Path, error_in: int | None = None):
-    """The notebook on disk (clean) and its cache folder holding an 'execution' of it."""
+def _notebooks(folder: Path, error_in: dict[str, int | None]):
+    """Notebooks on disk (clean), and one cache folder holding an 'execution' of each
+    (with an error output in cell ``error_in[name]``, if not None)."""
     nbformat = pytest.importorskip("nbformat")
     jupyter_cache = pytest.importorskip("jupyter_cache")
     import sphinx_execution_key
     from jupyter_cache.base import CacheBundleIn
 
-    notebook = nbformat.v4.new_notebook()
-    notebook.cells = [nbformat.v4.new_code_cell(source) for source in CELLS]
-    notebook.metadata.kernelspec = {"display_name": "Python 3 (ipykernel)", "language": "python", "name": "python3"}
-    path = folder / "raises.ipynb"
-    nbformat.write(notebook, path)
-
-    executed = nbformat.read(path, as_version=4)
-    for count, cell in enumerate(executed.cells, start=1):
-        cell.execution_count = count
-        if count - 1 == error_in:
-            cell.outputs = [nbformat.v4.new_output("error", ename="ZeroDivisionError", evalue="division by zero")]
-    executed.cells[2].outputs = [nbformat.v4.new_output("execute_result", {"text/plain": "42"}, execution_count=3)]
     cache = folder / "_build" / ".jupyter_cache"
     cache.mkdir(parents=True)
     (cache / sphinx_execution_key.STAMP).write_text(sphinx_execution_key.fingerprint(ROOT) + "\n")
     store = jupyter_cache.get_cache(str(cache))
-    record = store.add_nb_to_project(str(path))
-    store.cache_notebook_bundle(CacheBundleIn(executed, record.uri), check_validity=False, overwrite=True)
-    return path, cache
+    paths = []
+    for name, error in error_in.items():
+        notebook = nbformat.v4.new_notebook()
+        # (a cell of its own: jupyter-cache keys an execution on the code cells' sources)
+        notebook.cells = [nbformat.v4.new_code_cell(source) for source in (f"name = {name!r}", *CELLS)]
+        notebook.metadata.kernelspec = {"display_name": "Python 3 (ipykernel)", "language": "python", "name": "python3"}
+        path = folder / f"{name}.ipynb"
+        nbformat.write(notebook, path)
+        executed = nbformat.read(path, as_version=4)
+        for count, cell in enumerate(executed.cells, start=1):
+            cell.execution_count = count
+            if count - 1 == error:
+                cell.outputs = [nbformat.v4.new_output("error", ename="ZeroDivisionError", evalue="division by zero")]
+        executed.cells[3].outputs = [nbformat.v4.new_output("execute_result", {"text/plain": "42"}, execution_count=4)]
+        record = store.add_nb_to_project(str(path))
+        store.cache_notebook_bundle(CacheBundleIn(executed, record.uri), check_validity=False, overwrite=True)
+        paths.append(path)
+    return paths, cache
 
 
-def _nbval(path: Path, cache: Path, *options: str):
+def _nbval(paths, cache: Path, *options: str):
     pytest.importorskip("nbval")
     env = {k: v for k, v in os.environ.items() if k != "PIEZOAVC_LIVE_BOOK_BUILD"}
     return subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--nbval-lax", "--nbval-current-env",
-         f"--rootdir={ROOT}", "-c", str(ROOT / "pyproject.toml"), f"--nbval-book-cache={cache}", *options, str(path)],
+        [sys.executable, "-m", "pytest", "-q", "-rA", "-p", "no:cacheprovider", "--nbval-lax", "--nbval-current-env",
+         f"--rootdir={ROOT}", "-c", str(ROOT / "pyproject.toml"), f"--nbval-book-cache={cache}", *options,
+         *map(str, paths)],
         capture_output=True, text=True, cwd=ROOT, env=env, timeout=300,
     )  # fmt: skip
 
 
-def test_a_notebook_in_the_cache_is_judged_from_its_stored_execution(folder):
-    path, cache = _notebooks(folder)
-    run = _nbval(path, cache, "--nbval-reuse-book-cache")
-    # the second cell raises when run: passing shows that nothing was executed
-    assert run.returncode == 0, run.stdout + run.stderr
-    assert "3 passed" in run.stdout, run.stdout
-    assert "1 notebook(s) not executed again" in run.stdout and "raises.ipynb" in run.stdout, run.stdout
-
-
-def test_an_error_in_the_stored_execution_fails_that_cell(folder):
-    path, cache = _notebooks(folder, error_in=1)
-    run = _nbval(path, cache, "--nbval-reuse-book-cache")
+def test_notebooks_in_the_cache_are_judged_from_their_stored_execution(folder):
+    """One nbval process (each costs seconds): a clean stored execution passes every cell,
+    though its second cell raises when run (so nothing was executed); an error stored in a
+    cell fails that cell's test alone."""
+    (clean, failing), cache = _notebooks(folder, {"clean": None, "failing": 2})
+    run = _nbval([clean, failing], cache, "--nbval-reuse-book-cache")
     assert run.returncode == 1, run.stdout + run.stderr
-    assert "1 failed, 2 passed" in run.stdout, run.stdout
+    assert "1 failed, 7 passed" in run.stdout, run.stdout
+    for cell in range(4):
+        assert f"PASSED {clean.relative_to(ROOT)}::Cell {cell}" in run.stdout, run.stdout
+    assert f"FAILED {failing.relative_to(ROOT)}::Cell 2" in run.stdout, run.stdout
     assert "ZeroDivisionError" in run.stdout, run.stdout
+    assert "2 notebook(s) not executed again" in run.stdout and "clean.ipynb" in run.stdout, run.stdout
 
 
-def test_without_the_option_the_notebook_is_executed(folder):
-    path, cache = _notebooks(folder)
-    run = _nbval(path, cache)
-    assert run.returncode == 1, run.stdout + run.stderr
-    assert "ZeroDivisionError" in run.stdout and "not executed again" not in run.stdout, run.stdout
+# Whether a notebook is judged from the cache is decided when nbval collects it; the
+# collection alone (no kernel started) shows the two cases where it must not be.
+def test_without_the_option_the_notebook_is_not_judged_from_the_cache(folder):
+    paths, cache = _notebooks(folder, {"clean": None})
+    run = _nbval(paths, cache, "--collect-only")
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "4 tests collected" in run.stdout and "not executed again" not in run.stdout, run.stdout
 
 
 def test_a_cache_made_from_other_sources_is_not_reused(folder):
     import sphinx_execution_key
 
-    path, cache = _notebooks(folder)
+    paths, cache = _notebooks(folder, {"clean": None})
     (cache / sphinx_execution_key.STAMP).write_text("0" * 64 + "\n")  # another package, lock or Python
-    run = _nbval(path, cache, "--nbval-reuse-book-cache")
-    assert run.returncode == 1, run.stdout + run.stderr
-    assert "ZeroDivisionError" in run.stdout and "not executed again" not in run.stdout, run.stdout
+    run = _nbval(paths, cache, "--nbval-reuse-book-cache", "--collect-only")
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "4 tests collected" in run.stdout and "not executed again" not in run.stdout, run.stdout
 
 
 def test_the_execution_key_follows_the_package_data_and_the_bibliography(tmp_path, monkeypatch):

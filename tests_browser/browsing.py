@@ -48,49 +48,26 @@ def open_page(browser, url: str, allowed: str, n_live: int = 0, width: int = 128
     ``n_live`` live figures. Returns the Playwright page (its context is closed with
     ``page.context.close()``) and the :class:`PageLog`.
     """
-    page, log = start_page(browser, url, allowed, width)
-    finish_page(page, n_live)
-    return page, log
-
-
-def start_page(browser, url: str, allowed: str, width: int = 1280) -> tuple[Any, PageLog]:
-    """The first half of :func:`open_page`: the page is navigated to ``url`` and returned
-    once the navigation is committed; Chromium goes on loading it (in the page's own
-    renderer process) while the caller does other work. :func:`finish_page` waits for the
-    rest. The requests are routed (listed, the non-local ones aborted) whenever the caller
-    is inside a Playwright call, as it is for nearly all of a check's time."""
     context = browser.new_context(viewport={"width": width, "height": 900}, service_workers="block")
-    try:
-        page = context.new_page()
-        log = PageLog(allowed)
+    page = context.new_page()
+    log = PageLog(allowed)
 
-        def route(route_, request):
-            log.requests.append(request.url)
-            if log.is_local(request.url):
-                route_.continue_()
-            else:
-                log.blocked.append(request.url)
-                route_.abort()
+    def route(route_, request):
+        log.requests.append(request.url)
+        if log.is_local(request.url):
+            route_.continue_()
+        else:
+            log.blocked.append(request.url)
+            route_.abort()
 
-        page.route("**/*", route)
-        page.on("requestfailed", lambda r: log.failed.append(f"{r.url}: {r.failure}"))
-        page.on(
-            "console", lambda m: log.console_errors.append(f"{m.text} ({m.location})") if m.type == "error" else None
-        )
-        page.on("pageerror", lambda e: log.page_errors.append(str(e)))
-        page.goto(url, wait_until="commit")
-    except BaseException:
-        context.close()
-        raise
-    return page, log
-
-
-def finish_page(page, n_live: int = 0) -> None:
-    """The second half of :func:`open_page`: the load event, MathJax's typesetting and
-    BokehJS's first paint of the ``n_live`` live figures."""
-    page.wait_for_load_state("load")
+    page.route("**/*", route)
+    page.on("requestfailed", lambda r: log.failed.append(f"{r.url}: {r.failure}"))
+    page.on("console", lambda m: log.console_errors.append(f"{m.text} ({m.location})") if m.type == "error" else None)
+    page.on("pageerror", lambda e: log.page_errors.append(str(e)))
+    page.goto(url, wait_until="load")
     page.evaluate(MATHJAX_DONE)
     page.wait_for_function(BOKEH_DONE, arg=n_live, timeout=60_000)
+    return page, log
 
 
 # What a reader meets in the content column (the same measurement as the book reader

@@ -173,8 +173,17 @@ def pytest_configure(config):
 
 @pytest.hookimpl(trylast=True)
 def pytest_collection_modifyitems(config, items):
-    # The order of the page loads is Visits's own. The JupyterLab test runs last, its server
-    # started now: its start overlaps the page loads.
+    # The pages without a live figure are visited first (the API reference, the back
+    # matter): meanwhile a thread of test_live_figures builds the figures' declarations
+    # and models that the first chapter's checks need. The JupyterLab test runs last, its
+    # server started now: its start overlaps the pages.
+    with_figures = {page for page, _ in live_figures()}
+
+    def page_of(item):
+        params = getattr(getattr(item, "callspec", None), "params", {})
+        return params.get("page_path")
+
+    items.sort(key=lambda item: page_of(item) in with_figures)
     lab = [item for item in items if item.nodeid.startswith("tests_browser/test_jupyterlab.py")]
     if lab and not config.option.collectonly and (BOOK / "index.html").is_file() and os.path.isfile(CHROMIUM):
         items[:] = [item for item in items if item not in lab] + lab
@@ -187,43 +196,28 @@ def pytest_collection_modifyitems(config, items):
         WANTED.add((marker.args[0], params["page_path"], params.get("scheme", "http"), params.get("kind")))
 
 
-#: Checks that time something (printed performance numbers): run after every other check,
-#: one page at a time with nothing else loading (:meth:`Visits._run_quiet`).
-QUIET = ("redraw",)
-#: How many pages load ahead while the checks of the current page run (two cores: the
-#: page being checked and the next ones loading keep both busy).
-AHEAD = int(os.environ.get("PIEZOAVC_BROWSER_AHEAD", "2"))
-
-
 class Visits:
-    """Loads each (page, scheme) once, runs every wanted check on it, keeps the outcomes.
-
-    At the first outcome asked for, every wanted page is loaded and checked (all but the
-    :data:`QUIET` checks), :data:`AHEAD` pages loading while the current one is checked;
-    the pages with a quiet check wanted stay open. At the first quiet outcome asked for,
-    those checks run, one page at a time, once JupyterLab's start (its server is started
-    at collection) is over; each page is closed after its checks.
-    """
+    """Loads each (page, scheme) once, runs every wanted check on it, keeps the outcomes."""
 
     def __init__(self, browser, server: str, book: Path):
         self.browser, self.server, self.book = browser, server, book
         self.outcomes: dict[tuple[str, str], dict[tuple[str, str | None], Any]] = {}
-        self.kept: list[tuple[Visit, list[tuple[str, str | None]]]] = []
-        self.done = {"pages": False, "quiet": False}
 
     def result(self, check: str, page_path: str, scheme: str, kind: str | None = None):
         """The outcome of ``check`` on the page (its return value), or its exception raised."""
-        self._run_pages()
-        if check in QUIET:
-            self._run_quiet()
-        outcome = self.outcomes.get((page_path, scheme), {}).get((check, kind), KeyError)
+        key = (page_path, scheme)
+        if key not in self.outcomes:
+            self.outcomes[key] = self._visit(page_path, scheme)
+        outcome = self.outcomes[key].get((check, kind), KeyError)
         if outcome is KeyError:
             pytest.fail(f"check {check!r} ({kind}) was not run on {page_path} over {scheme}", pytrace=False)
         if isinstance(outcome, BaseException):
             raise outcome
         return outcome
 
-    def _wanted(self, page_path: str, scheme: str) -> tuple[Visit, list[tuple[str, str | None]]]:
+    def _visit(self, page_path: str, scheme: str) -> dict:
+        from browsing import open_page
+
         source = (self.book / page_path).read_text(encoding="utf-8")
         visit = Visit(page_path, scheme, self.server, source, len(LIVE_MARKER.findall(source)))
         kinds = list(dict.fromkeys(LIVE_MARKER.findall(source)))
@@ -236,86 +230,17 @@ class Visits:
             for kind in (kinds if CHECKS[name][1] else [None])
             if (name, page_path, scheme, kind) in WANTED
         ]
-        return visit, wanted
-
-    def _run_pages(self) -> None:
-        """Every wanted page loaded and checked (but for the quiet checks), pipelined."""
-        if self.done["pages"]:
-            return
-        self.done["pages"] = True
-        from browsing import finish_page, start_page
-
-        # The pages without a live figure first: meanwhile a thread of test_live_figures
-        # builds the declarations that the figures' checks need.
-        keys = sorted(
-            dict.fromkeys((page, scheme) for _, page, scheme, _ in WANTED),
-            key=lambda key: (bool(LIVE_MARKER.search((self.book / key[0]).read_text(encoding="utf-8"))), key),
-        )
-        queue = [self._wanted(*key) for key in keys]
-        queue.reverse()
-        loading: list[tuple[Visit, list, float, BaseException | None]] = []
-        phase = time.perf_counter()
-
-        def load_next(n: int) -> None:  # until n pages are loading
-            while queue and len(loading) < n:
-                visit, wanted = queue.pop()
-                error, start = None, time.perf_counter()
-                if wanted:
-                    try:
-                        visit.page, visit.log = start_page(
-                            self.browser, url_of(visit.page_path, visit.scheme, self.server), visit.allowed
-                        )
-                    except Exception as raised:
-                        error = raised
-                loading.append((visit, wanted, start, error))
-
-        while True:
-            load_next(1)
-            if not loading:
-                break
-            visit, wanted, start, error = loading.pop(0)
-            key = (visit.page_path, visit.scheme)
-            self.outcomes[key] = outcomes = {}
-            if not wanted:
-                continue
-            waited = time.perf_counter()
-            if error is None:
-                try:
-                    finish_page(visit.page, visit.n_live)
-                except Exception as raised:
-                    error = raised
-            now = time.perf_counter()
-            load_next(AHEAD)  # the next pages load while this one is checked
-            if error is not None:  # every check of the page fails with the load's error
-                outcomes.update(dict.fromkeys(wanted, error))
-                if visit.page is not None:
-                    visit.page.context.close()
-                continue
-            STEP_TIMES.append((now - start, visit.page_path, visit.scheme, "load"))
-            STEP_TIMES.append((now - waited, visit.page_path, visit.scheme, "load-wait"))
-            quiet = [(name, kind) for name, kind in wanted if name in QUIET]
-            self._check(visit, [item for item in wanted if item not in quiet], outcomes, close=not quiet)
-            if quiet:
-                self.kept.append((visit, quiet))
-        STEP_TIMES.append((time.perf_counter() - phase, "(all pages)", f"{AHEAD} ahead", "phase-pages"))
-
-    def _run_quiet(self) -> None:
-        """The quiet checks of the pages kept open, one page at a time, nothing else running."""
-        if self.done["quiet"]:
-            return
-        self.done["quiet"] = True
-        import sys
-
-        module = sys.modules.get("test_jupyterlab")
-        if module is not None:
-            module.wait_started()  # its start (seconds of CPU) would disturb the timings
-        phase = time.perf_counter()
-        while self.kept:
-            visit, quiet = self.kept.pop(0)
-            self._check(visit, quiet, self.outcomes[(visit.page_path, visit.scheme)], close=True)
-        STEP_TIMES.append((time.perf_counter() - phase, "(kept pages)", "one at a time", "phase-quiet"))
-
-    def _check(self, visit: Visit, wanted, outcomes: dict, close: bool) -> None:
+        outcomes: dict[tuple[str, str | None], Any] = {}
+        if not wanted:
+            return outcomes
+        start = time.perf_counter()
+        try:
+            visit.page, visit.log = open_page(
+                self.browser, url_of(page_path, scheme, self.server), visit.allowed, n_live=visit.n_live
+            )
+        except Exception as error:  # every check of the page fails with the load's error
+            return dict.fromkeys(wanted, error)
+        STEP_TIMES.append((time.perf_counter() - start, page_path, scheme, "load"))
         try:
             for name, kind in wanted:
                 function, per_figure = CHECKS[name]
@@ -324,12 +249,10 @@ class Visits:
                     outcomes[(name, kind)] = function(visit, kind) if per_figure else function(visit)
                 except (Exception, pytest.fail.Exception, pytest.skip.Exception) as error:
                     outcomes[(name, kind)] = error
-                STEP_TIMES.append(
-                    (time.perf_counter() - start, visit.page_path, visit.scheme, name + (f" {kind}" if kind else ""))
-                )
+                STEP_TIMES.append((time.perf_counter() - start, page_path, scheme, name + (f" {kind}" if kind else "")))
         finally:
-            if close:
-                visit.page.context.close()
+            visit.page.context.close()
+        return outcomes
 
 
 @pytest.fixture(scope="session")

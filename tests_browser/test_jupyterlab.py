@@ -106,31 +106,20 @@ def stop() -> None:
     SERVER.clear()
 
 
-def wait_started(timeout: float = 90) -> str | None:
-    """Wait until the server (if started) accepts connections; None once it does, else why not.
-
-    The browser tests' quiet checks (redraw timings) wait for this before they run, so
-    that the server's start does not run beside them."""
-    if "process" not in SERVER:
-        return "JupyterLab was not started"
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        if SERVER["process"].poll() is not None:
-            return f"JupyterLab exited with status {SERVER['process'].returncode}"
-        with socket.socket() as s:
-            if s.connect_ex(("127.0.0.1", SERVER["port"])) == 0:
-                return None
-        time.sleep(0.2)
-    return f"JupyterLab did not start within {timeout:g} s"
-
-
 @pytest.fixture(scope="module")
 def lab():
     start()
     try:
-        failure = wait_started()
-        if failure is not None:
-            pytest.fail(failure)
+        deadline = time.time() + 90
+        while time.time() < deadline:
+            if SERVER["process"].poll() is not None:
+                pytest.fail(f"JupyterLab exited with status {SERVER['process'].returncode}")
+            with socket.socket() as s:
+                if s.connect_ex(("127.0.0.1", SERVER["port"])) == 0:
+                    break
+            time.sleep(0.5)
+        else:
+            pytest.fail("JupyterLab did not start within 90 s")
         yield f"http://127.0.0.1:{SERVER['port']}/lab/tree/live.ipynb?token={SERVER['token']}"
     finally:
         stop()

@@ -41,21 +41,12 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 TEST = ROOT / "tests_browser" / "test_live_figures.py"
 CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
-#: as tests_browser/conftest.py launches it
-CHROMIUM_ARGS = [
-    "--no-sandbox",
-    "--disable-background-networking",
-    "--disable-gpu",
-    "--no-first-run",
-    "--disable-component-update",
-    "--disable-sync",
-]
 BUDGET_MS = 16.0
 
 
-def test_strings(names=("INSTALL", "SET_AND_READ", "SLIDERS", "TIME_MOVES")) -> dict[str, str]:
-    """The browser test's JavaScript, read from its source."""
-    tree = ast.parse(TEST.read_text(encoding="utf-8"))
+def test_strings(names=("INSTALL", "SET_AND_READ", "SLIDERS", "TIME_MOVES"), source: Path = TEST) -> dict:
+    """The browser test's JavaScript (or other literal constants), read from its source."""
+    tree = ast.parse(source.read_text(encoding="utf-8"))
     found = {}
     for node in tree.body:
         if isinstance(node, ast.Assign) and len(node.targets) == 1 and isinstance(node.targets[0], ast.Name):
@@ -63,8 +54,12 @@ def test_strings(names=("INSTALL", "SET_AND_READ", "SLIDERS", "TIME_MOVES")) -> 
                 found[node.targets[0].id] = ast.literal_eval(node.value)
     missing = set(names) - set(found)
     if missing:
-        raise RuntimeError(f"{TEST} no longer defines {sorted(missing)}")
+        raise RuntimeError(f"{source} no longer defines {sorted(missing)}")
     return found
+
+
+#: Chromium's flags as tests_browser/conftest.py launches it (read from there).
+CHROMIUM_ARGS = test_strings(("CHROMIUM_ARGS",), ROOT / "tests_browser" / "conftest.py")["CHROMIUM_ARGS"]
 
 
 def moves_of(first: dict) -> list[float]:

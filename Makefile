@@ -6,7 +6,8 @@
 #   make book   - venv + offline JS assets, then build the HTML book
 #                 (notebooks executed unless their cached outputs are current, warnings are errors)
 #   make test   - lint, unit tests and notebook tests (nbval) side by side (two cores), the
-#                 book built from nbval's executions, then the browser tests
+#                 book built from nbval's executions, the browser tests beside the unit tests,
+#                 then the browser timings alone
 #
 # Everything else below is an internal step of those.
 
@@ -72,7 +73,7 @@ timed = TIMEFORMAT='[time] $(1): %1R s wall (%1U s user + %1S s sys)'; \
 
 .PHONY: pdf help book book-build test venv venv-stale assets assets-missing chromium lint \
         test-unit test-notebooks test-notebooks-1 test-notebooks-2 book-after-nbval book-myst-pages test-book test-browser \
-        test-side-by-side browser-tests clean distclean
+        test-side-by-side browser-checks-after-book browser-tests clean distclean
 
 help:
 	@echo "make venv       $(VENV)/ from requirements.txt + piezoavc (editable): enough for"
@@ -190,17 +191,25 @@ pdf: chromium
 # Lint, unit tests and nbval do not depend on one another: they run side by side (each is
 # mostly one process; the output of each is printed whole when it ends). nbval stores every
 # notebook it ran in the book's execution cache, and the book is built after it (executing
-# none); then the browser tests read the book.
+# none); then the browser tests read the book, still beside the unit tests, all but the
+# timings (`-m 'not quiet'`). The timings (live figures' redraw, JupyterLab's slider
+# latency: printed, not asserted) are measured last, alone on the machine (`-m quiet`),
+# on pages loaded again for them.
 # (Chromium, the venv and the JavaScript assets are independent: made side by side.)
 test:
 	@$(MAKE) --no-print-directory -j3 --output-sync=target chromium venv assets
-	@$(call timed,lint + unit tests + nbval then book build side by side,\
+	@$(call timed,lint + unit tests + (nbval then book build then browser tests) side by side,\
 	  $(MAKE) --no-print-directory -j$(TEST_JOBS) --output-sync=target WARMED=1 test-side-by-side)
-	@$(MAKE) --no-print-directory WARMED=1 browser-tests
+	@$(call timed,pytest tests_browser -m quiet (the timings, alone),\
+	  timeout 900 $(VPY) -m pytest tests_browser -m quiet)
 	@echo "[done] make test: all steps passed"
 
 # The book is built after nbval, from the executions nbval stored (it executes none).
-test-side-by-side: lint test-unit book-after-nbval
+test-side-by-side: lint test-unit browser-checks-after-book
+
+browser-checks-after-book: book-after-nbval chromium
+	@$(call timed,pytest tests_browser -m 'not quiet' (beside the unit tests),\
+	  timeout 1800 $(VPY) -m pytest tests_browser -m 'not quiet')
 
 # (The book's MyST Markdown notebook pages, which nbval does not read, are executed into
 # the cache beside nbval.)

@@ -169,6 +169,11 @@ WANTED: set[tuple[str, str, str, str | None]] = set()
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "visit(check): the test reports check `check` of a shared page load")
+    config.addinivalue_line(
+        "markers",
+        "quiet: a timing measured in the browser (printed, not asserted), to be run when the machine "
+        "is otherwise idle: `make test` runs `-m 'not quiet'` beside the unit tests, then `-m quiet` alone",
+    )
 
 
 @pytest.hookimpl(trylast=True)

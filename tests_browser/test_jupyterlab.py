@@ -125,6 +125,7 @@ def lab():
         stop()
 
 
+@pytest.mark.quiet
 def test_ipywidgets_sliders_drive_the_figure_in_jupyterlab(browser, lab):
     context = browser.new_context(viewport={"width": 1280, "height": 900})
     page = context.new_page()

@@ -338,6 +338,7 @@ def check_redraw(visit, kind):
     TIMINGS[-1] = f"{line} [p90 {within} the {BUDGET_MS:g} ms budget]"
 
 
+@pytest.mark.quiet
 @pytest.mark.visit("redraw")
 @pytest.mark.parametrize("page_path,kind", FIGURES)
 def test_slider_redraw_time(visits, page_path, kind):

@@ -53,16 +53,35 @@ def _build_declarations():
         _DECLARED["done"].set()
 
 
-_DECLARED = {"done": threading.Event(), "error": None}
-if FIGURES:
-    threading.Thread(target=_build_declarations, name="live-declarations", daemon=True).start()
-else:
-    _DECLARED["done"].set()
+_DECLARED = {"done": threading.Event(), "error": None, "started": False}
+
+
+def _start_declarations():
+    if _DECLARED["started"]:
+        return
+    _DECLARED["started"] = True
+    if FIGURES:
+        threading.Thread(target=_build_declarations, name="live-declarations", daemon=True).start()
+    else:
+        _DECLARED["done"].set()
+
+
+@pytest.fixture(scope="session", autouse=True)
+def declarations_in_background(request):
+    """Start building the declarations at the session's first test here, if a sliders check
+    is selected: the timings alone (``-m quiet``) need none, and no SymPy work then runs
+    beside what they measure."""
+    if any(
+        (marker := item.get_closest_marker("visit")) is not None and marker.args[0] == "sliders"
+        for item in request.session.items
+    ):
+        _start_declarations()
 
 
 def declaration(kind):
     """The chapter's declaration, or None for a figure built from computed data (chapter 11's
     Pareto fronts): that one is checked through the model named in its tag."""
+    _start_declarations()
     _DECLARED["done"].wait()
     if _DECLARED["error"] is not None:
         raise _DECLARED["error"]

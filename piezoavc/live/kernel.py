@@ -4,8 +4,8 @@ A slider move must show its new image within 50 ms (``benchmarks/bench_sliders.p
 So nothing static is drawn twice: the axes, ticks, labels, legend and reference curves
 are rendered once into an Agg buffer, and a move only restores that buffer, draws the
 live artists (curves, markers, shading) onto it (blitting) and encodes the pixels as a
-PNG (``_png``: NumPy's "Sub" row filter and zlib at level 1: about 5 ms of CPU, against
-8-10 ms for Pillow's encoder at its fastest level, for files 5-10 % larger),
+PNG (:class:`_PngEncoder`: zlib at level 1, re-deflating only the bands of rows that the
+move changed, so about 1 ms of CPU instead of 3-4 ms for the whole image),
 shown by an ``ipywidgets.Image``. The text read-out and
 the limit badge are HTML widgets, not pixels. Sliders send values while dragging
 (``continuous_update``), so the figure follows the drag, and the kernel does not echo
@@ -34,26 +34,82 @@ def _png_chunk(tag: bytes, data: bytes) -> bytes:
     return struct.pack(">I", len(data)) + tag + data + struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF)
 
 
-def _png(rgba: np.ndarray) -> bytes:
-    """An 8-bit RGB PNG of ``rgba`` (height x width x 4, uint8; alpha dropped: the canvas is opaque).
+def _adler32_combine(first: int, second: int, second_length: int) -> int:
+    """The Adler-32 of two byte strings joined, from theirs (zlib's ``adler32_combine``)."""
+    base = 65521
+    rem = second_length % base
+    low = first & 0xFFFF
+    high = (rem * low + (first >> 16) + (second >> 16) + base - rem) % base
+    low = (low + (second & 0xFFFF) + base - 1) % base
+    return (high << 16) | low
 
-    Every row uses the PNG "Sub" filter (each byte minus the byte of the pixel to its
-    left, modulo 256), computed with NumPy, and the rows are deflated at level 1: the
-    plots are mostly flat colour, which the filter turns into runs of zeros.
+
+class _PngEncoder:
+    """8-bit RGB PNGs of successive canvases, re-deflating only the rows that changed.
+
+    A slider move redraws curves that cover a part of the rows only: the legend, the
+    x-axis and most of the plot area stay as they were (60-90 % of the image in the
+    chapters' figures). So the rows are deflated in bands of :attr:`BAND` rows, each band
+    a deflate stream of its own ended by a sync flush (byte-aligned, no reference to
+    another band): the bands join into one valid zlib stream, whose Adler-32 is combined
+    from the bands'. A band whose pixels equal the previous canvas's keeps its deflated
+    bytes; the others (and every band of the first image) are deflated at zlib's level 1.
+    Rows use the PNG filter "None" (type 0): at level 1 it deflates these flat-colour plots
+    smaller than "Sub", and costs no arithmetic. The PNG is the same image whatever was
+    cached: the bytes of a band depend on its pixels only.
     """
-    height, width = rgba.shape[:2]
-    row = np.ascontiguousarray(rgba[:, :, :3]).reshape(height, 3 * width)
-    raw = np.empty((height, 3 * width + 1), dtype=np.uint8)
-    raw[:, 0] = 1  # filter type 1: Sub
-    raw[:, 1:4] = row[:, :3]
-    np.subtract(row[:, 3:], row[:, :-3], out=raw[:, 4:])
-    header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)  # 8 bits, RGB, no interlace
-    return (
-        _PNG_SIGNATURE
-        + _png_chunk(b"IHDR", header)
-        + _png_chunk(b"IDAT", zlib.compress(raw, 1))  # the array's buffer: no copy to bytes
-        + _png_chunk(b"IEND", b"")
-    )
+
+    BAND = 16
+    _ZLIB_HEADER = b"\x78\x01"  # deflate, 32 KiB window, level 1 (header check: 0x7801 % 31 == 0)
+    _FINAL_BLOCK = b"\x03\x00"  # an empty final block (fixed Huffman codes)
+
+    def __init__(self):
+        self._previous = None  # the pixels (uint32 per pixel) of the last image encoded
+        self._bands: list = []  # (deflated bytes, Adler-32, length of the band's raw bytes)
+
+    def encode(self, rgba: np.ndarray) -> bytes:
+        """The PNG of ``rgba`` (height x width x 4, uint8; alpha dropped: the canvas is opaque)."""
+        rgba = np.ascontiguousarray(rgba, dtype=np.uint8)
+        if rgba.ndim != 3 or rgba.shape[2] != 4 or 0 in rgba.shape:
+            raise ValueError(f"rgba must be a non-empty height x width x 4 array; got shape {rgba.shape}")
+        height, width = rgba.shape[:2]
+        pixels = rgba.view(np.uint32).reshape(height, width)
+        starts = range(0, height, self.BAND)
+        if self._previous is None or self._previous.shape != pixels.shape:
+            changed = [True] * len(starts)
+            self._bands = [None] * len(starts)
+            self._previous = pixels.copy()
+        else:
+            rows = (pixels != self._previous).any(axis=1)
+            changed = np.logical_or.reduceat(rows, np.asarray(starts)).tolist()
+            np.copyto(self._previous, pixels)
+        for index, start in enumerate(starts):
+            if changed[index]:
+                band = rgba[start : start + self.BAND]
+                raw = np.empty((band.shape[0], 3 * width + 1), dtype=np.uint8)
+                raw[:, 0] = 0  # filter type 0: None
+                rgb = raw[:, 1:].reshape(band.shape[0], width, 3)
+                for channel in range(3):  # one channel at a time: faster than one 3-byte strided copy
+                    rgb[:, :, channel] = band[:, :, channel]
+                deflate = zlib.compressobj(1, zlib.DEFLATED, -15)
+                self._bands[index] = (
+                    deflate.compress(raw) + deflate.flush(zlib.Z_SYNC_FLUSH),
+                    zlib.adler32(raw),
+                    raw.size,
+                )
+        adler = 1  # the Adler-32 of no bytes
+        for _, band_adler, length in self._bands:
+            adler = _adler32_combine(adler, band_adler, length)
+        stream = b"".join(
+            [self._ZLIB_HEADER, *(data for data, _, _ in self._bands), self._FINAL_BLOCK, struct.pack(">I", adler)]
+        )
+        header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)  # 8 bits, RGB, no interlace
+        return _PNG_SIGNATURE + _png_chunk(b"IHDR", header) + _png_chunk(b"IDAT", stream) + _png_chunk(b"IEND", b"")
+
+
+def _png(rgba: np.ndarray) -> bytes:
+    """An 8-bit RGB PNG of ``rgba`` (height x width x 4, uint8), encoded afresh (no cached bands)."""
+    return _PngEncoder().encode(rgba)
 
 
 @functools.cache
@@ -151,6 +207,7 @@ class KernelFigure:
         # The layout is final: a move only blits, so nothing may move the axes again.
         self.figure.set_layout_engine(None)
         self.background = self.canvas.copy_from_bbox(self.figure.bbox)
+        self._encoder = _PngEncoder()
         self.status = (None, "")
         self._image = self._readout = self._badge = None
         self.update()
@@ -221,7 +278,7 @@ class KernelFigure:
         for artist in (self.shade, *self.bands, *self.lines.values(), *self.markers.values()):
             if artist.get_visible():
                 self.ax.draw_artist(artist)
-        return _png(np.asarray(self.canvas.buffer_rgba()))
+        return self._encoder.encode(np.asarray(self.canvas.buffer_rgba()))
 
     def _status_html(self) -> str:
         message, text = self.status

@@ -84,8 +84,9 @@ const set_text = (div, text) => {
 
 @cache
 def js_model(builder):
-    """The JavaScript function of a figure's model (generated once per process)."""
-    from .codegen import js_function
+    """The JavaScript function of a figure's model (generated once per process, kept on disk:
+    :mod:`piezoavc.live._cache`)."""
+    from ._cache import js_function
 
     model = builder()
     return js_function(f"{model.name}_model", model.arguments, model.outputs, vector_arguments=(model.sampled,))

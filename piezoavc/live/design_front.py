@@ -11,10 +11,9 @@ they bind), the clearance of the stack in the rhombus and the reduction; the ban
 
 from __future__ import annotations
 
-from functools import cache
-
 import numpy as np
 
+from ._cache import cached_model
 from .spec import Axis, Curve, LiveFigure, MarginLimit, Parameter, SymbolicModel
 
 __all__ = ["N_FRONTS", "N_TARGETS", "QUANTITIES", "front_figure", "front_model"]
@@ -48,7 +47,7 @@ def _select(index, expressions):
     return sp.Piecewise(*[(e, index < k + 0.5) for k, e in enumerate(expressions[:-1])], (expressions[-1], True))
 
 
-@cache
+@cached_model
 def front_model() -> SymbolicModel:
     """Piecewise-linear interpolants of each front's quantities in the target ``x`` (dB).
 

@@ -16,10 +16,9 @@ The model is exact, not an interpolation: at any ``r`` it equals
 
 from __future__ import annotations
 
-from functools import cache
-
 import numpy as np
 
+from ._cache import cached_model
 from .spec import Axis, Curve, LiveFigure, MarginLimit, Parameter, SymbolicModel
 
 __all__ = ["CONDITIONS", "SHOWN_STATIONS", "STATES", "gearbox_figure", "gearbox_model", "svd_coefficients"]
@@ -77,7 +76,7 @@ def _key(c, a, name):
     return f"{name}_{c}_{a}"
 
 
-@cache
+@cached_model
 def gearbox_model() -> SymbolicModel:
     """Station accelerations (m/s^2) and actuator field margins against ``x = log10(r / sigma_1^2)``.
 

@@ -30,6 +30,7 @@ from ..element import reduced_symbols
 from ..material import MATERIAL_SYMBOL_NAMES, material_symbols, reduced_law_symbolic
 from ..mechanism import feedback_stiffness_symbolic, kinematics_symbolic, mechanism_symbols
 from ..stack import layer_counts_symbolic, stack_constants_symbolic, stack_symbols
+from ._cache import cached_model
 from .codegen import split_complex
 from .spec import SymbolicModel
 
@@ -101,7 +102,7 @@ def _active_parts():
     return parts, symbols, static_margin, divergence_gain
 
 
-@cache
+@cached_model
 def active_model() -> SymbolicModel:
     """log10 |a1|, log10 |a2| of the sensor + actuator system against r (Figs. 8-11 of the paper).
 
@@ -138,7 +139,7 @@ def active_model() -> SymbolicModel:
     )
 
 
-@cache
+@cached_model
 def active_gain_model() -> SymbolicModel:
     """log10 |a1|, log10 |a2| at a fixed frequency ratio ``r`` against the gain |G| (chapter 7).
 
@@ -172,7 +173,7 @@ def active_gain_model() -> SymbolicModel:
     )
 
 
-@cache
+@cached_model
 def field_model() -> SymbolicModel:
     """Actuator field |V_pa| / t_p (kV/mm) against the hub load amplitude P_0 (N), chapter 8.
 
@@ -228,7 +229,7 @@ def _passive_parts():
     return dict(r=r, zeta=zeta, mu1=mu1, M_F=M_F, M_A=M_A, Lbar=Lbar), split_complex(a1, {}), split_complex(a2, {})
 
 
-@cache
+@cached_model
 def passive_model() -> SymbolicModel:
     """log10 |a1|, log10 |a2| with the ARIS against r (Figs. 12-13 of the paper).
 
@@ -257,7 +258,7 @@ def passive_model() -> SymbolicModel:
     )
 
 
-@cache
+@cached_model
 def comparison_model() -> SymbolicModel:
     """Fuselage log10 |a2|, active and passive, against r near the forcing (chapter 6).
 
@@ -286,7 +287,7 @@ def comparison_model() -> SymbolicModel:
     return SymbolicModel("comparison", active.sampled, parameters, fixed, outputs)
 
 
-@cache
+@cached_model
 def stack_model() -> SymbolicModel:
     """a1, b1, c1, c2 (eqs. 10-12) against the piezo layer thickness t_p (mm), each also
     relative to a reference value (``*_rel``).
@@ -332,7 +333,7 @@ def stack_model() -> SymbolicModel:
     return SymbolicModel("stack", t_piezo_mm, {"n_layers": n_layers, "t_metal_mm": t_metal_mm}, fixed, outputs)
 
 
-@cache
+@cached_model
 def mechanism_model() -> SymbolicModel:
     """F^s, F_0, F_1 (N/m, eqs. 16, 20) and tan Psi against the diagonal b (mm), link a (mm).
 
@@ -364,7 +365,7 @@ def mechanism_model() -> SymbolicModel:
     return SymbolicModel("mechanism", b_mm, {"a_mm": a_mm}, {"a1": a1, "b1": b1, "c1": c1, "c2": c2}, outputs)
 
 
-@cache
+@cached_model
 def material_model() -> SymbolicModel:
     """c̄/c33, ē/e33, ε̄/ε33 (eqs. 4-5) and k₃₃² of one free layer against a factor on c13.
 
@@ -406,7 +407,7 @@ def material_model() -> SymbolicModel:
     return SymbolicModel("material", c13_factor, {"e31_factor": e31_factor}, symbols, outputs)
 
 
-@cache
+@cached_model
 def hhc_model() -> SymbolicModel:
     """Converged fuselage reduction and convergence rate of the T-matrix loop (chapter 10).
 

@@ -324,7 +324,7 @@ def numeric_model(builder: Callable[[], SymbolicModel]):
     >>> f is numeric_model(stack_model)  # cached
     True
     """
-    from .._lambdify import numeric_function
+    from ._cache import numeric_function  # lambdify's code kept on disk
 
     model = builder()
     return numeric_function(model.arguments, list(model.outputs.values()))

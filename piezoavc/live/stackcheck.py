@@ -19,7 +19,6 @@ scikit-fem, is imported only by chapter 9.
 from __future__ import annotations
 
 from dataclasses import replace
-from functools import cache
 
 import numpy as np
 
@@ -27,12 +26,13 @@ from ..dynamics import Helicopter, active_response, excitation_ratio, optimum_ga
 from ..mechanism import FeedbackStiffness, Mechanism, feedback_stiffness
 from ..stack import Stack, stack_constants
 from . import models
+from ._cache import cached_model
 from .spec import Axis, Curve, LiveFigure, MarginLimit, Parameter, Reference, SymbolicModel
 
 __all__ = ["axisymmetric_changes", "stack_check_figure", "stack_check_model"]
 
 
-@cache
+@cached_model
 def stack_check_model() -> SymbolicModel:
     """log10 |x1''|, log10 |x2''| (acceleration ratios) at the forcing against |G| (eta = 180 deg) with F_0, F_1 changed by dF0, dF1 %.
 

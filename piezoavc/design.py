@@ -2288,7 +2288,7 @@ def optimise(
     rounds = _validate.integer_at_least("robust_rounds", robust_rounds, 1)
     options = dict(seed=seed, popsize=popsize, maxiter=maxiter, tol=tol, refine=refine)
     if not req.perturbations:
-        return _optimise_once(req, x0=x0, hhc=controller == "hhc", **options)
+        return _search(req, x0=x0, hhc=controller == "hhc", **options)
     # Robust: the cutting-plane (active-set) scenario method. Optimise against the nominal
     # system and the perturbed systems found binding so far, check the optimum in every
     # perturbed system, add the worst one that it violates, and repeat.
@@ -2297,7 +2297,7 @@ def optimise(
     count, start, result = 0, x0, None
     for round_ in range(rounds):
         sub = req.with_(perturbations=tuple(map(tuple, cases[active])) if active else ())
-        result = _optimise_once(sub, x0=start, hhc=controller == "hhc", **options)
+        result = _search(sub, x0=start, hhc=controller == "hhc", **options)
         count += result.evaluations
         if not result.feasible and not active:
             # No design meets even the nominal system: the perturbed ones cannot change that.
@@ -2327,6 +2327,30 @@ def optimise(
         active.append(int(np.argmax(worst)))
         start = result.design
     return result
+
+
+def _search(req: Requirements, seed, popsize, maxiter, tol, refine, x0, hhc) -> DesignResult:
+    """:func:`_optimise_once`, whose results are kept in the process (:func:`_kept_search`).
+
+    The same search is asked for again: chapter 11's nominal 10 dB design at 1 kN is the
+    first round (the nominal system alone) of its robust 10 dB design at 1 kN. A search is
+    a deterministic function of its arguments (the seed fixes differential evolution), so
+    the kept result is the one the search would give again, bit for bit; each caller gets
+    its own copy. Requirements that cannot be hashed are searched every time.
+    """
+    import copy
+
+    arguments = (req, seed, popsize, maxiter, tol, refine, x0, hhc)
+    try:
+        hash(arguments)
+    except TypeError:
+        return _optimise_once(*arguments)
+    return copy.deepcopy(_kept_search(*arguments))
+
+
+@lru_cache(maxsize=64)
+def _kept_search(req, seed, popsize, maxiter, tol, refine, x0, hhc) -> DesignResult:
+    return _optimise_once(req, seed, popsize, maxiter, tol, refine, x0, hhc)
 
 
 def _optimise_once(req: Requirements, seed, popsize, maxiter, tol, refine, x0, hhc) -> DesignResult:

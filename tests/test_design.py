@@ -555,6 +555,47 @@ def test_design_beyond_the_field_is_reported_with_its_constraint():
     assert all(math.isclose(again[k], v, rel_tol=1e-9) for k, v in result.violations.items())
 
 
+def _same_bits(a, b) -> bool:
+    """``a`` and ``b`` (results, their evaluations, designs) equal field by field, arrays bit for bit."""
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        a, b = np.asarray(a), np.asarray(b)
+        return a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes()
+    if type(a) is not type(b):
+        return False
+    if isinstance(a, tuple) and hasattr(a, "_fields"):
+        return all(_same_bits(getattr(a, f), getattr(b, f)) for f in a._fields)
+    if isinstance(a, (list, tuple)):
+        return len(a) == len(b) and all(_same_bits(u, v) for u, v in zip(a, b))
+    if isinstance(a, dict):
+        return list(a) == list(b) and all(_same_bits(a[k], b[k]) for k in a)
+    if isinstance(a, float):
+        return a.hex() == b.hex() or (math.isnan(a) and math.isnan(b))
+    return a == b
+
+
+def test_a_search_asked_again_is_the_search_run_again():
+    """A nominal search and the first round of the robust one are the same search: it is run once,
+    and the kept result is, bit for bit, what running it again gives (each caller its own copy)."""
+    req = dz.Requirements(hub_load=250.0, target_db=6.0, zeta=0.02)
+    options = dict(seed=1, popsize=5, maxiter=4, tol=1e-3, refine=True)
+    dz._kept_search.cache_clear()
+    first = dz.optimise(req, controller="hhc", **options)
+    second = dz.optimise(req, controller="hhc", **options)
+    assert dz._kept_search.cache_info().hits == 1 and dz._kept_search.cache_info().misses == 1
+    fresh = dz._optimise_once(req, x0=None, hhc=True, **options)
+    assert _same_bits(first, fresh) and _same_bits(second, fresh)
+    assert second.evaluation.constraints is not first.evaluation.constraints  # a copy
+    # The robust search's first round is that same nominal search.
+    robust = dz.optimise(
+        req.with_(perturbations=dz.robustness_cases()[:3]), controller="hhc", robust_rounds=1, **options
+    )
+    assert dz._kept_search.cache_info().hits == 2
+    assert robust.design == fresh.design and robust.evaluations >= fresh.evaluations
+    # Another seed is another search.
+    dz.optimise(req, controller="hhc", **{**options, "seed": 2})
+    assert dz._kept_search.cache_info().misses == 2
+
+
 def test_mass_model_against_a_hand_computation():
     req = dz.Requirements()
     d = dz.Design(n_piezo=10, t_piezo=1e-3, t_metal=0.2e-3, diameter=10e-3, a=60e-3, b=0.1, gain=1.0)

@@ -60,6 +60,15 @@ export JUPYTER_PLATFORM_DIRS := 1
 # venv) lists no bundled fonts, and every figure cell then prints 'findfont' warnings on stderr.
 export MPLCONFIGDIR := $(CURDIR)/$(VENV)/mplconfig
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
+# Bytecode: where PYTHONDONTWRITEBYTECODE is set (some containers set it), no process keeps
+# the bytecode of what it imports (uv installs none, see below), and every one (each
+# notebook's kernel, pytest, Sphinx) compiles SymPy, SciPy, matplotlib, Bokeh, IPython...
+# from source again: ~5 s of CPU per kernel. Here the first process writes it, into the
+# venv's own folder (PYTHONPYCACHEPREFIX), so that the tree still gets no __pycache__.
+ifneq ($(PYTHONDONTWRITEBYTECODE),)
+unexport PYTHONDONTWRITEBYTECODE
+export PYTHONPYCACHEPREFIX ?= $(CURDIR)/$(VENV)/pycache
+endif
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
 export CHROMIUM
 export BOOK_HTML

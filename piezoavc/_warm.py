@@ -8,6 +8,12 @@ tests, a reader's script) executes the stored code instead of deriving. The deri
 still runs on this machine; nothing is copied from elsewhere. A second run finds
 everything in the cache and only loads it (about a second).
 
+It also fills the live figures' cache (:mod:`piezoavc.live._cache`): every model builder
+decorated with :func:`~piezoavc.live._cache.cached_model` is built, lambdified and turned
+into JavaScript once, in this one process, where the models share their SymPy
+derivations (each chapter's kernel would otherwise derive its model's on its own). No
+plotting library is imported for that.
+
 With the cache turned off (``PIEZOAVC_NO_CACHE=1``) or unwritable there is nothing to
 fill: the module says so and does nothing.
 """
@@ -19,7 +25,7 @@ import pkgutil
 import sys
 import time
 
-__all__ = ["derived_functions", "main", "warm"]
+__all__ = ["derived_functions", "live_models", "main", "warm", "warm_live"]
 
 #: Subpackages without derived functions (figures and the live renderers import heavy
 #: plotting libraries) and modules that are entry points.
@@ -49,6 +55,35 @@ def derived_functions() -> dict:
     return dict(sorted(found.items()))
 
 
+def live_models() -> dict:
+    """``{qualified builder name: cached model}`` of every module of :mod:`piezoavc.live`."""
+    import piezoavc.live
+
+    found = {}
+    for info in pkgutil.walk_packages(piezoavc.live.__path__, "piezoavc.live."):
+        module = importlib.import_module(info.name)
+        for value in vars(module).values():
+            if callable(value) and getattr(value, "live_model", False):
+                found[f"{value.__module__}.{value.__qualname__}"] = value
+    return dict(sorted(found.items()))
+
+
+def warm_live(verbose: bool = False) -> tuple[int, float]:
+    """Build every live model, its NumPy function and its JavaScript once; ``(models, seconds)``."""
+    from .live.bokeh_figure import js_model
+    from .live.spec import numeric_model
+
+    start = time.perf_counter()
+    models = live_models()
+    for name, model in models.items():
+        t0 = time.perf_counter()
+        numeric_model(model)
+        js_model(model)
+        if verbose:
+            print(f"  {name}: {time.perf_counter() - t0:.2f} s")
+    return len(models), time.perf_counter() - start
+
+
 def warm(verbose: bool = False) -> tuple[int, int, float]:
     """Call every derived function once; returns ``(functions, derived now, seconds)``."""
     from ._lambdify import cache_directory
@@ -75,10 +110,15 @@ def main(argv: list[str] | None = None) -> int:
     if directory is None:
         print("piezoavc._warm: the derivation cache is off (PIEZOAVC_NO_CACHE) or unwritable: nothing to fill")
         return 0
-    n, derived, seconds = warm(verbose="-v" in argv or "--verbose" in argv)
+    verbose = "-v" in argv or "--verbose" in argv
+    n, derived, seconds = warm(verbose=verbose)
     print(
         f"piezoavc._warm: {n} derived functions in {directory} ({derived} derived now, "
         f"{n - derived} already there) in {seconds:.1f} s"
+    )
+    n, seconds = warm_live(verbose=verbose)
+    print(
+        f"piezoavc._warm: {n} live figure models (SymPy, NumPy, JavaScript) in {directory / 'live'} in {seconds:.1f} s"
     )
     return 0
 

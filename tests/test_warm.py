@@ -42,3 +42,17 @@ def test_off_cache_says_so(monkeypatch, capsys):
     monkeypatch.setenv("PIEZOAVC_NO_CACHE", "1")
     assert _warm.main([]) == 0
     assert "nothing to fill" in capsys.readouterr().out
+
+
+def test_every_live_model_is_found():
+    """Every builder decorated with ``cached_model`` (read from the sources) is warmed."""
+    found = set()
+    for path in (PACKAGE / "live").rglob("*.py"):
+        module = "piezoavc.live." + path.stem
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.FunctionDef) and any(
+                getattr(d, "id", None) == "cached_model" for d in node.decorator_list
+            ):
+                found.add(f"{module}.{node.name}")
+    assert "piezoavc.live.models.active_model" in found
+    assert set(_warm.live_models()) == found

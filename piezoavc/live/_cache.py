@@ -129,6 +129,7 @@ def cached_model(builder):
         return result
 
     functools.update_wrapper(model, builder)
+    model.live_model = True  # found by piezoavc._warm, which fills the cache
     return model
 
 

@@ -5,7 +5,6 @@ import json
 import os
 import re
 import shutil
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -69,7 +68,7 @@ def _outputs(notebook):
 
 
 @pytest.fixture(scope="module")
-def nbval_run(folder):
+def nbval_run(folder, forked_pytest):
     """One nbval process (as ``make test`` runs it) on a notebook that passes and one that
     fails, both stored into one cache if they may be: each test below reads its facts of
     the run (the outcome of every cell from ``-rA``, the plugin's summary, the cache)."""
@@ -78,11 +77,11 @@ def nbval_run(folder):
     failing = _failing_notebook(folder / "fails.ipynb")
     cache = folder / "_build" / ".jupyter_cache"
     env = {k: v for k, v in os.environ.items() if k != "PIEZOAVC_LIVE_BOOK_BUILD"}
-    run = subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", "-rA", "-p", "no:cacheprovider", "--nbval-lax", "--nbval-current-env",
+    run = forked_pytest.run(  # tests/pytest_forkserver.py: the third-party imports are done once
+        ["-q", "-rA", "-p", "no:cacheprovider", "--nbval-lax", "--nbval-current-env",
          f"--rootdir={ROOT}", "-c", str(ROOT / "pyproject.toml"), f"--nbval-book-cache={cache}",
          str(passing), str(failing)],
-        capture_output=True, text=True, cwd=ROOT, env=env, timeout=300,
+        cwd=ROOT, env=env, timeout=300,
     )  # fmt: skip
     outcomes = {}  # (notebook file name, cell number): PASSED / FAILED / ...
     for line in run.stdout.splitlines():

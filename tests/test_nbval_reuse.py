@@ -9,7 +9,6 @@ cache made from other sources, it is not judged from the cache.
 
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -64,23 +63,25 @@ def _notebooks(folder: Path, error_in: dict[str, int | None]):
     return paths, cache
 
 
-def _nbval(paths, cache: Path, *options: str):
+def _nbval(forked_pytest, paths, cache: Path, *options: str):
+    """An nbval process (``python -m pytest --nbval-lax ...``), forked from the session's
+    server (tests/pytest_forkserver.py: the third-party imports are done once)."""
     pytest.importorskip("nbval")
     env = {k: v for k, v in os.environ.items() if k != "PIEZOAVC_LIVE_BOOK_BUILD"}
-    return subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", "-rA", "-p", "no:cacheprovider", "--nbval-lax", "--nbval-current-env",
+    return forked_pytest.run(
+        ["-q", "-rA", "-p", "no:cacheprovider", "--nbval-lax", "--nbval-current-env",
          f"--rootdir={ROOT}", "-c", str(ROOT / "pyproject.toml"), f"--nbval-book-cache={cache}", *options,
          *map(str, paths)],
-        capture_output=True, text=True, cwd=ROOT, env=env, timeout=300,
+        cwd=ROOT, env=env, timeout=300,
     )  # fmt: skip
 
 
-def test_notebooks_in_the_cache_are_judged_from_their_stored_execution(folder):
+def test_notebooks_in_the_cache_are_judged_from_their_stored_execution(folder, forked_pytest):
     """One nbval process (each costs seconds): a clean stored execution passes every cell,
     though its second cell raises when run (so nothing was executed); an error stored in a
     cell fails that cell's test alone."""
     (clean, failing), cache = _notebooks(folder, {"clean": None, "failing": 2})
-    run = _nbval([clean, failing], cache, "--nbval-reuse-book-cache")
+    run = _nbval(forked_pytest, [clean, failing], cache, "--nbval-reuse-book-cache")
     assert run.returncode == 1, run.stdout + run.stderr
     assert "1 failed, 7 passed" in run.stdout, run.stdout
     for cell in range(4):
@@ -92,19 +93,19 @@ def test_notebooks_in_the_cache_are_judged_from_their_stored_execution(folder):
 
 # Whether a notebook is judged from the cache is decided when nbval collects it; the
 # collection alone (no kernel started) shows the two cases where it must not be.
-def test_without_the_option_the_notebook_is_not_judged_from_the_cache(folder):
+def test_without_the_option_the_notebook_is_not_judged_from_the_cache(folder, forked_pytest):
     paths, cache = _notebooks(folder, {"clean": None})
-    run = _nbval(paths, cache, "--collect-only")
+    run = _nbval(forked_pytest, paths, cache, "--collect-only")
     assert run.returncode == 0, run.stdout + run.stderr
     assert "4 tests collected" in run.stdout and "not executed again" not in run.stdout, run.stdout
 
 
-def test_a_cache_made_from_other_sources_is_not_reused(folder):
+def test_a_cache_made_from_other_sources_is_not_reused(folder, forked_pytest):
     import sphinx_execution_key
 
     paths, cache = _notebooks(folder, {"clean": None})
     (cache / sphinx_execution_key.STAMP).write_text("0" * 64 + "\n")  # another package, lock or Python
-    run = _nbval(paths, cache, "--nbval-reuse-book-cache", "--collect-only")
+    run = _nbval(forked_pytest, paths, cache, "--nbval-reuse-book-cache", "--collect-only")
     assert run.returncode == 0, run.stdout + run.stderr
     assert "4 tests collected" in run.stdout and "not executed again" not in run.stdout, run.stdout
 

@@ -1,37 +1,14 @@
 """``python -m piezoavc``: every option honoured or refused; bad input is a one-line error, exit 2."""
 
-import contextlib
 import csv
-import io
 import math
-import subprocess
-import sys
-from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from cli_run import run, run_here  # run: a real process; run_here: main() in this one
 
 USER = ["--hub-mass", "450", "--fuselage-mass", "3800", "--stiffness", "9e6", "--damping", "3000"]
 FS, F0, F1 = 8.44e5, 6.238e5, 2.2e5  # N/m, the paper's rounded stiffnesses
-
-
-def run(*args):
-    return subprocess.run([sys.executable, "-m", "piezoavc", *args], capture_output=True, text=True, timeout=300)
-
-
-def run_here(*args):
-    """``python -m piezoavc *args`` in this process (``main``, as ``__main__`` calls it): its exit
-    status and output, without a cold start per case. An exception that would end a process
-    with a traceback propagates and fails the test. (Real processes: the other tests here.)"""
-    from piezoavc.__main__ import main
-
-    stdout, stderr = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
-        try:
-            status = main(list(args))
-        except SystemExit as exit_:  # argparse's own refusals
-            status = exit_.code
-    return SimpleNamespace(returncode=status, stdout=stdout.getvalue(), stderr=stderr.getvalue())
 
 
 def refused(out, *words):
@@ -88,12 +65,12 @@ def test_bad_input_from_a_real_process_is_one_line_and_exit_2():
 
 
 def test_options_are_mutually_exclusive_forcings():
-    out = run("optimum", "--forcing", "120", "--forcing-hz", "19")
+    out = run_here("optimum", "--forcing", "120", "--forcing-hz", "19")
     assert out.returncode == 2 and "not allowed with" in out.stderr
 
 
 def test_optimum_for_another_helicopter_is_judged_at_its_forcing():
-    out = run("optimum", *USER, "--forcing", "120")
+    out = run_here("optimum", *USER, "--forcing", "120")
     assert out.returncode == 0, out.stderr
     assert "tuned at 120 rad/s" in out.stdout
     header, data = table(out.stdout)
@@ -104,7 +81,7 @@ def test_optimum_for_another_helicopter_is_judged_at_its_forcing():
 
 
 def test_response_in_si_for_a_hub_load_per_rev_and_in_hz():
-    out = run(
+    out = run_here(
         "response",
         *USER,
         "--rotor-speed",
@@ -145,14 +122,14 @@ def test_response_in_si_for_a_hub_load_per_rev_and_in_hz():
 
 
 def test_material_by_name():
-    default = run("constants")
-    named = run("constants", "--material", "paper")
+    default = run_here("constants")
+    named = run_here("constants", "--material", "paper")
     assert named.returncode == 0, named.stderr
     assert named.stdout == default.stdout
     materials = pytest.importorskip("piezoavc.materials")
     import piezoavc
 
-    other = run("constants", "--material", "PZT-4")
+    other = run_here("constants", "--material", "PZT-4")
     assert other.returncode == 0, other.stderr
     rows = {line.split(",")[0]: float(line.split(",")[1]) for line in other.stdout.splitlines()[1:]}
     expected = piezoavc.stack_constants(piezoavc.Stack(material=materials.by_name("PZT-4")))
@@ -160,7 +137,7 @@ def test_material_by_name():
     assert rows["c2"] == pytest.approx(expected.c2, rel=1e-11)
     assert rows["a1"] != pytest.approx(float(default.stdout.splitlines()[4].split(",")[1]), rel=1e-3)
     # A datasheet material is honoured, not ignored: PZT-5H's larger d33 stretches the stack more.
-    datasheet = run("constants", "--material", "PZT-5H")
+    datasheet = run_here("constants", "--material", "PZT-5H")
     assert datasheet.returncode == 0, datasheet.stderr
     c2 = {
         line.split(",")[0]: float(line.split(",")[1])

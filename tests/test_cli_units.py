@@ -5,10 +5,8 @@ tests read what ``python -m piezoavc`` prints today and compare every unit with 
 the quantity must have.
 """
 
-import subprocess
-import sys
-
 import pytest
+from cli_run import run_here  # main() in this process (tests/test_cli.py runs real ones)
 
 #: name -> unit of the ``constants`` table: counts and tan(Psi) are pure numbers; a1, c1 are
 #: compliances (open and short circuit, eqs. 10, 12), b1 a potential per load (eq. 11), c2 a
@@ -28,12 +26,8 @@ CONSTANTS_UNITS = {
 }
 
 
-def run(*args):
-    return subprocess.run([sys.executable, "-m", "piezoavc", *args], capture_output=True, text=True, timeout=120)
-
-
 def test_constants_table_units():
-    out = run("constants")
+    out = run_here("constants")
     assert out.returncode == 0, out.stderr
     lines = out.stdout.splitlines()
     assert lines[0] == "name,value,unit"
@@ -47,7 +41,7 @@ def test_constants_table_units():
 
 
 def test_optimum_table_units():
-    out = run("optimum")
+    out = run_here("optimum")
     assert out.returncode == 0, out.stderr
     header = next(line for line in out.stdout.splitlines() if not line.startswith("#")).split(",")
     units = {name.split(" [")[0]: name.split(" [")[1].rstrip("]") for name in header if " [" in name}

@@ -3,8 +3,6 @@
 import csv
 import io
 import math
-import subprocess
-import sys
 
 import matplotlib
 
@@ -13,6 +11,7 @@ import hand_references as ref
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from cli_run import run, run_here  # run: a real process; run_here: main() in this one
 
 from piezoavc import export
 
@@ -78,18 +77,15 @@ def test_bokeh_source_and_plain_columns(tmp_path):
         export.source_to_csv(source, path, columns=["x"])
 
 
-def run(*args):
-    return subprocess.run([sys.executable, "-m", "piezoavc", *args], capture_output=True, text=True)
-
-
 @pytest.mark.parametrize("command", [[], ["constants"], ["response"], ["optimum"]])
 def test_help(command):
-    out = run(*command, "--help")
+    # the top-level help from a real process (the entry point); the commands' in this one
+    out = (run if not command else run_here)(*command, "--help")
     assert out.returncode == 0 and "usage: python -m piezoavc" in out.stdout
 
 
 def test_constants_command():
-    out = run("constants", "--layers", "81", "--t-metal", "0.4e-3")
+    out = run_here("constants", "--layers", "81", "--t-metal", "0.4e-3")
     assert out.returncode == 0, out.stderr
     rows = {line.split(",")[0]: float(line.split(",")[1]) for line in out.stdout.splitlines()[1:]}
     a1, b1, c1, c2 = ref.stack_constants(n_m=41, n_p=40, L_m=0.4e-3)
@@ -101,7 +97,9 @@ def test_constants_command():
 
 def test_response_command_to_csv(tmp_path):
     path = tmp_path / "sweep.csv"
-    out = run("response", "--gain", "24.8", "--phase", "180", "--constants", "fe", "--points", "7", "-o", str(path))
+    out = run_here(
+        "response", "--gain", "24.8", "--phase", "180", "--constants", "fe", "--points", "7", "-o", str(path)
+    )
     assert out.returncode == 0, out.stderr
     assert "statically divergent" in out.stderr  # the warning
     header, data, comments = read_csv(path)
@@ -115,7 +113,7 @@ def test_response_command_to_csv(tmp_path):
 
 
 def test_passive_response_command_on_stdout():
-    out = run("response", "--absorber-mass", "1.3", "--points", "5", "--r-min", "1", "--r-max", "5")
+    out = run_here("response", "--absorber-mass", "1.3", "--points", "5", "--r-min", "1", "--r-max", "5")
     assert out.returncode == 0, out.stderr
     header, data, _ = read_csv(io.StringIO(out.stdout))
     r = np.linspace(1.0, 5.0, 5)
@@ -123,7 +121,7 @@ def test_passive_response_command_on_stdout():
 
 
 def test_optimum_command():
-    out = run("optimum")
+    out = run_here("optimum")
     assert out.returncode == 0, out.stderr
     lines = [line.split(",") for line in out.stdout.splitlines() if not line.startswith("#")][1:]
     Fs, F0, F1 = 8.44e5, 6.238e5, 2.2e5
@@ -132,8 +130,8 @@ def test_optimum_command():
 
 
 def test_bad_input_is_one_line_and_status_2():
-    out = run("optimum", "--constants", "paper", "--layers", "81")
+    out = run_here("optimum", "--constants", "paper", "--layers", "81")
     assert out.returncode == 2
     assert "would be ignored" in out.stderr and "Traceback" not in out.stderr
-    out = run("constants", "--layers", "0")
+    out = run_here("constants", "--layers", "0")
     assert out.returncode == 2 and "n_layers must be an integer >= 1" in out.stderr

@@ -48,13 +48,19 @@ class ForkedPytest:
         import subprocess
 
         if self.ready is None:
-            self.ready = json.loads(self.process.stdout.readline())
+            self.ready = json.loads(self._reply())
         request = {"args": [str(a) for a in args], "env": dict(self.env if env is None else env), "cwd": str(cwd)}
         request["timeout"] = timeout
         self.process.stdin.write(json.dumps(request) + "\n")
         self.process.stdin.flush()
-        reply = json.loads(self.process.stdout.readline())
+        reply = json.loads(self._reply())
         return subprocess.CompletedProcess(["pytest", *request["args"]], **reply)
+
+    def _reply(self):
+        line = self.process.stdout.readline()
+        if not line:
+            raise RuntimeError(f"the pytest fork server ended (status {self.process.wait(timeout=60)})")
+        return line
 
     def close(self):
         self.process.stdin.close()

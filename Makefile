@@ -31,6 +31,11 @@ BOOK_HTML  := _build/html
 # --all: re-read every page so that warnings of unchanged pages are raised again.
 BOOK_FLAGS ?= -W -n --keep-going --all
 
+# Processes in which Sphinx reads and writes the pages (Jupyter Book v1's CLI has no -j:
+# scripts/jupyter_book_build.py runs `jupyter-book build` with Sphinx's parallel jobs;
+# 1 is the plain `jupyter-book build`).
+BOOK_SPHINX_JOBS ?= 2
+
 # Notebooks executed at a time by `make book` (scripts/execute_book.py), and steps of
 # `make test` run side by side (lint, unit tests, nbval, book build).
 BOOK_JOBS ?= 2
@@ -176,7 +181,8 @@ book-build:
 	@rm -rf $(BOOK_HTML)
 	@$(call timed,notebooks executed into the cache ($(BOOK_JOBS) at a time),\
 	  $(VPY) scripts/execute_book.py --jobs $(BOOK_JOBS))
-	@$(call timed,jupyter-book build,jupyter-book build . $(BOOK_FLAGS))
+	@$(call timed,jupyter-book build ($(BOOK_SPHINX_JOBS) Sphinx processes),\
+	  $(VPY) scripts/jupyter_book_build.py --jobs $(BOOK_SPHINX_JOBS) . $(BOOK_FLAGS))
 	@$(call timed,offline check of $(BOOK_HTML),$(VPY) scripts/check_offline.py $(BOOK_HTML))
 	@$(call timed,no stderr in chapter outputs,$(VPY) scripts/check_outputs.py $(BOOK_HTML))
 	@$(MAKE) --no-print-directory pdf

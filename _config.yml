@@ -92,6 +92,11 @@ sphinx:
     # scripts/sphinx_search.py: the search indexes math as typed words ("k33"), ranks the
     # chapters before the API reference and shows no raw TeX in its summaries.
     sphinx_search: scripts
+    # scripts/sphinx_speed.py: declares the two extensions that Jupyter Book loads and
+    # that declare nothing parallel-read safe (reviewed versions), so that `make book`
+    # reads the pages in two processes (scripts/jupyter_book_build.py --jobs), and builds
+    # the sidebar of the pages outside the toc (viewcode's sources) once per folder.
+    sphinx_speed: scripts
   # piezoavc.live.sphinx: one shared BokehJS in _static/bokeh/ for the live
   # (kernel-free) figures, loaded only by the pages that hold one.
   # sphinx.ext.autodoc + napoleon: book/api/*.md, from the numpydoc docstrings;

@@ -1,0 +1,112 @@
+"""Local Sphinx extension (``sphinx: local_extensions`` in _config.yml): a faster build, the
+same book.
+
+1. Parallel reading. Sphinx reads the pages in several processes (``make book``:
+   scripts/jupyter_book_build.py ``--jobs``) only if every loaded extension declares
+   ``parallel_read_safe``; otherwise it warns (an error under ``-W``) and reads them one by
+   one. Two extensions that Jupyter Book v1 loads declare nothing, and both are safe, for
+   these reasons (read from their code, at the versions of requirements.txt):
+
+   - ``sphinx_multitoc_numbering`` 0.1.3 only replaces
+     ``TocTreeCollector.assign_section_numbers``, which Sphinx runs in the main process
+     once every page is read and merged (``env-get-updated``); it stores nothing per page.
+   - ``sphinx_jupyterbook_latex`` 1.0.0 adds transforms that change the doctree of the page
+     being read (the root page's toctrees, for the LaTeX builder) and keep no state in the
+     environment; its environment attributes are set at ``builder-inited``, in the main
+     process, and only for a LaTeX builder.
+
+   They are declared safe for those versions only: another version is left as it
+   declares itself (Sphinx then warns and reads serially, and ``-W`` fails the build), so
+   that an upgrade is reviewed again.
+
+   One difference of Sphinx's own parallel reading is undone: sphinx.ext.viewcode records
+   a module for every documented object (following re-exports to the defining module:
+   a constant that is a ``pathlib.Path`` leads it to ``pathlib``), with the names it
+   documents there, none in that case. A serial read drops such a module with no name
+   when it reads the next page (its ``env-purge-doc`` handler, run before each page);
+   a parallel read purges every page before reading any, and would publish the
+   highlighted source of ``pathlib`` that no page links to. Those entries are dropped
+   once the pages are read (``env-updated``), as the serial read does.
+
+2. One navigation tree per folder for the pages that are not in the table of contents.
+   The sidebar (sphinx-book-theme's, through pydata-sphinx-theme's
+   ``generate_toctree_html``) asks Sphinx for the whole book's navigation on every page
+   (the template function ``toctree``): a deep copy of every page's table of contents,
+   the API reference's entries included, about a third of a second each. The ~50
+   highlighted-source pages of sphinx.ext.viewcode (``_modules/...``), the index and the
+   search page are in no toctree, so nothing in their navigation is "current": it differs
+   between them only by its links, which are relative to the page's folder. Sphinx's HTML
+   of it is made once per folder and reused (the same HTML: the theme then processes it
+   for each page as before). The pages of the book, each with its own "current" entry,
+   are not concerned.
+"""
+
+from __future__ import annotations
+
+import posixpath
+from importlib.metadata import version
+
+from sphinx.application import Sphinx
+
+#: ``{extension module: (distribution, version reviewed)}``
+REVIEWED = {
+    "sphinx_multitoc_numbering": ("sphinx-multitoc-numbering", "0.1.3"),
+    "sphinx_jupyterbook_latex": ("sphinx-jupyterbook-latex", "1.0.0"),
+}
+
+#: Before pydata-sphinx-theme's handlers (the default priority, 500), which render the
+#: sidebar while they check which templates are empty.
+_TOCTREE_PRIORITY = 400
+
+
+def declare_reviewed(app: Sphinx) -> list[str]:
+    """Mark the reviewed extensions (when loaded, at the reviewed version) parallel-read safe."""
+    declared = []
+    for name, (distribution, reviewed) in REVIEWED.items():
+        extension = app.extensions.get(name)
+        if extension is None or extension.parallel_read_safe is not None:
+            continue
+        if version(distribution) == reviewed:
+            extension.parallel_read_safe = True
+            declared.append(name)
+    return declared
+
+
+def _on_builder_inited(app: Sphinx) -> None:
+    # builder-inited: every extension of the configuration is loaded, none has read a page.
+    declare_reviewed(app)
+    app.builder._piezoavc_shared_toctrees = {}
+
+
+def _drop_unused_viewcode_modules(app: Sphinx, env) -> list[str]:
+    """Drop sphinx.ext.viewcode's modules in which no documented object is (see above)."""
+    modules = getattr(env, "_viewcode_modules", None)
+    if modules:
+        for name, entry in list(modules.items()):
+            if entry and not entry[2]:  # (code, tags, used names, refname)
+                del modules[name]
+    return []
+
+
+def _share_toctree(app: Sphinx, pagename, templatename, context, doctree) -> None:
+    """Reuse Sphinx's navigation HTML between the pages of one folder that are not documents."""
+    toctree = context.get("toctree")
+    shared = getattr(app.builder, "_piezoavc_shared_toctrees", None)
+    if toctree is None or shared is None or pagename in app.env.all_docs:
+        return
+    folder = posixpath.dirname(app.builder.get_target_uri(pagename))
+
+    def shared_toctree(**kwargs):
+        key = (folder, tuple(sorted(kwargs.items())))
+        if key not in shared:
+            shared[key] = toctree(**kwargs)
+        return shared[key]
+
+    context["toctree"] = shared_toctree
+
+
+def setup(app: Sphinx) -> dict:
+    app.connect("builder-inited", _on_builder_inited)
+    app.connect("env-updated", _drop_unused_viewcode_modules)
+    app.connect("html-page-context", _share_toctree, priority=_TOCTREE_PRIORITY)
+    return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -1,0 +1,121 @@
+"""scripts/sphinx_speed.py and scripts/jupyter_book_build.py: the book build's parallel jobs and
+shared navigation (the built book itself is compared by `make book`'s checks)."""
+
+from __future__ import annotations
+
+import sys
+from importlib.metadata import version
+from pathlib import Path
+from types import SimpleNamespace
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def scripts():
+    pytest.importorskip("sphinx")
+    sys.path.insert(0, str(ROOT / "scripts"))
+    try:
+        import jupyter_book_build
+        import sphinx_speed
+    finally:
+        sys.path.pop(0)
+    return SimpleNamespace(speed=sphinx_speed, build=jupyter_book_build)
+
+
+def _extension(parallel_read_safe):
+    return SimpleNamespace(parallel_read_safe=parallel_read_safe)
+
+
+def test_only_the_reviewed_versions_are_declared_parallel_safe(scripts):
+    reviewed = scripts.speed.REVIEWED
+    for module, (distribution, pinned) in reviewed.items():
+        # requirements.txt pins the reviewed versions: an upgrade must be reviewed again
+        assert version(distribution) == pinned, (module, version(distribution))
+    app = SimpleNamespace(
+        extensions={
+            "sphinx_multitoc_numbering": _extension(None),
+            "sphinx_jupyterbook_latex": _extension(False),  # declares itself unsafe: left so
+            "other_extension": _extension(None),  # not reviewed: left undeclared
+        }
+    )
+    assert scripts.speed.declare_reviewed(app) == ["sphinx_multitoc_numbering"]
+    assert app.extensions["sphinx_multitoc_numbering"].parallel_read_safe is True
+    assert app.extensions["sphinx_jupyterbook_latex"].parallel_read_safe is False
+    assert app.extensions["other_extension"].parallel_read_safe is None
+
+
+def test_another_version_is_not_declared(scripts, monkeypatch):
+    monkeypatch.setattr(scripts.speed, "version", lambda distribution: "99.0")
+    app = SimpleNamespace(extensions={"sphinx_multitoc_numbering": _extension(None)})
+    assert scripts.speed.declare_reviewed(app) == []
+    assert app.extensions["sphinx_multitoc_numbering"].parallel_read_safe is None
+
+
+def test_viewcode_modules_without_documented_names_are_dropped(scripts):
+    env = SimpleNamespace(
+        _viewcode_modules={
+            "piezoavc.stack": ("code", {"Stack": ()}, {"Stack": "book/api/stack"}, "piezoavc.stack"),
+            "pathlib": ("code", {"Path": ()}, {}, "piezoavc.live.embed"),
+            "broken": False,  # no source: kept as viewcode records it
+        }
+    )
+    assert scripts.speed._drop_unused_viewcode_modules(None, env) == []
+    assert sorted(env._viewcode_modules) == ["broken", "piezoavc.stack"]
+
+
+def _page(speed, app, pagename, calls):
+    def toctree(**kwargs):
+        calls.append((pagename, kwargs))
+        return f"<ul>{pagename}:{sorted(kwargs.items())}</ul>"
+
+    context = {"toctree": toctree}
+    speed._share_toctree(app, pagename, "page.html", context, None)
+    return context["toctree"]
+
+
+def test_the_navigation_is_shared_by_folder_for_pages_outside_the_toc(scripts):
+    app = SimpleNamespace(
+        env=SimpleNamespace(all_docs={"book/intro": 0, "notebooks/02_stack": 0}),
+        builder=SimpleNamespace(_piezoavc_shared_toctrees={}, get_target_uri=lambda name: name + ".html"),
+    )
+    calls = []
+    first = _page(scripts.speed, app, "_modules/piezoavc/stack", calls)(maxdepth=4, collapse=False)
+    second = _page(scripts.speed, app, "_modules/piezoavc/design", calls)(maxdepth=4, collapse=False)
+    assert first == second and len(calls) == 1  # same folder, same arguments: made once
+    _page(scripts.speed, app, "_modules/piezoavc/design", calls)(maxdepth=2, collapse=False)
+    _page(scripts.speed, app, "_modules/piezoavc/live/kernel", calls)(maxdepth=4, collapse=False)
+    assert len(calls) == 3  # other arguments, another folder: made again
+    # a page of the book has its own "current" entry: never shared
+    _page(scripts.speed, app, "notebooks/02_stack", calls)(maxdepth=4, collapse=False)
+    _page(scripts.speed, app, "notebooks/02_stack", calls)(maxdepth=4, collapse=False)
+    assert len(calls) == 5
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [(["--jobs", "two", "."], "--jobs must be a positive integer"), (["--jobs", "0", "."], "--jobs must be")],
+)
+def test_jupyter_book_build_rejects_a_bad_jobs_count(scripts, argv, message):
+    with pytest.raises(ValueError, match=message):
+        scripts.build.main(argv)
+
+
+@pytest.mark.filterwarnings("ignore:'BaseCommand' is deprecated:DeprecationWarning")
+def test_jupyter_book_build_passes_the_jobs_to_sphinx(scripts, monkeypatch):
+    import jupyter_book.cli.main
+    import jupyter_book.sphinx
+
+    seen = {}
+
+    def fake_cli(args, prog_name):
+        seen["args"] = args
+        seen["jobs"] = jupyter_book.sphinx.build_sphinx.keywords["jobs"]
+        return 0
+
+    monkeypatch.setattr(jupyter_book.cli.main, "main", fake_cli)
+    monkeypatch.setattr(jupyter_book.sphinx, "build_sphinx", jupyter_book.sphinx.build_sphinx)
+    assert scripts.build.main(["--jobs", "2", ".", "-W"]) == 0
+    assert seen == {"args": ["build", ".", "-W"], "jobs": 2}

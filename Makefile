@@ -65,6 +65,14 @@ export JUPYTER_PLATFORM_DIRS := 1
 # venv) lists no bundled fonts, and every figure cell then prints 'findfont' warnings on stderr.
 export MPLCONFIGDIR := $(CURDIR)/$(VENV)/mplconfig
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
+# Bytecode: uv installs the venv without it (see below), and where the environment sets
+# PYTHONDONTWRITEBYTECODE (as some containers do) Python never writes it either, so every
+# process recompiled every module it imports from source (about 4 s of CPU for sympy,
+# scipy and matplotlib in each kernel, each test run, the book build). The steps run here
+# write it, into the venv (.venv/pycache: no __pycache__ in the source tree, removed with
+# the venv), on first import; Python checks each file against its source before use.
+unexport PYTHONDONTWRITEBYTECODE
+export PYTHONPYCACHEPREFIX := $(CURDIR)/$(VENV)/pycache
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
 export CHROMIUM
 export BOOK_HTML
@@ -104,8 +112,9 @@ venv-stale:
 # next step, which reinstalls the package alone when pyproject.toml changes.
 # The pins are installed by uv (pinned in the lock itself, installed first by pip):
 # `uv pip sync` installs exactly the lock in seconds where pip takes a minute, most of
-# which is compiling bytecode (uv leaves that to the first import; the derivation cache
-# step below imports the heavy packages once, before anything runs side by side). If uv
+# which is compiling bytecode (uv leaves that to the first import, which writes it under
+# .venv/pycache, see PYTHONPYCACHEPREFIX above; the derivation cache step below imports the
+# heavy packages once, before anything runs side by side). If uv
 # fails (no wheel for the platform, an index it cannot reach), pip installs the lock.
 $(DEPS_STAMP): requirements.txt $(VENV_FORCE)
 	@$(call timed,venv creation + pinned install,\

@@ -28,6 +28,16 @@ same book.
    highlighted source of ``pathlib`` that no page links to. Those entries are dropped
    once the pages are read (``env-updated``), as the serial read does.
 
+   The API reference (``book/api/*``) documents some objects on two pages (a module's
+   page, and the package's re-exports): which of them an object's ``[source]`` page links
+   back to, and its entry in ``objects.inv`` and the search index, is the one read last
+   in a serial read, and the one merged first in a parallel read. Sphinx reads
+   consecutive chunks of the pages in name order, one process each, and the API pages
+   come first: while they all fall in the first chunk they are read in one process, in
+   the serial order, and the book is the serial build's (compared file by file). If a
+   change of the book split them between chunks, the pages are read serially instead
+   (the same book, no parallel reading), not silently differently.
+
 2. One navigation tree per folder for the pages that are not in the table of contents.
    The sidebar (sphinx-book-theme's, through pydata-sphinx-theme's
    ``generate_toctree_html``) asks Sphinx for the whole book's navigation on every page
@@ -47,6 +57,8 @@ import posixpath
 from importlib.metadata import version
 
 from sphinx.application import Sphinx
+from sphinx.builders import Builder
+from sphinx.util.parallel import make_chunks
 
 #: ``{extension module: (distribution, version reviewed)}``
 REVIEWED = {
@@ -78,6 +90,26 @@ def _on_builder_inited(app: Sphinx) -> None:
     app.builder._piezoavc_shared_toctrees = {}
 
 
+#: Pages that must be read in one process, in name order (see 1. above).
+SERIAL_GROUP = "book/api/"
+
+
+def in_one_chunk(docnames: list[str], nproc: int, prefix: str = SERIAL_GROUP) -> bool:
+    """Whether Sphinx's parallel read puts every page under ``prefix`` in the same chunk."""
+    chunks = make_chunks(list(docnames), nproc)
+    holding = {i for i, chunk in enumerate(chunks) for name in chunk if name.startswith(prefix)}
+    return len(holding) <= 1
+
+
+_read_parallel = Builder._read_parallel
+
+
+def _read_parallel_if_identical(self, docnames, nproc):
+    if in_one_chunk(docnames, nproc):
+        return _read_parallel(self, docnames, nproc)
+    return self._read_serial(docnames)
+
+
 def _drop_unused_viewcode_modules(app: Sphinx, env) -> list[str]:
     """Drop sphinx.ext.viewcode's modules in which no documented object is (see above)."""
     modules = getattr(env, "_viewcode_modules", None)
@@ -106,6 +138,7 @@ def _share_toctree(app: Sphinx, pagename, templatename, context, doctree) -> Non
 
 
 def setup(app: Sphinx) -> dict:
+    Builder._read_parallel = _read_parallel_if_identical
     app.connect("builder-inited", _on_builder_inited)
     app.connect("env-updated", _drop_unused_viewcode_modules)
     app.connect("html-page-context", _share_toctree, priority=_TOCTREE_PRIORITY)

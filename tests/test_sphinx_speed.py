@@ -119,3 +119,23 @@ def test_jupyter_book_build_passes_the_jobs_to_sphinx(scripts, monkeypatch):
     monkeypatch.setattr(jupyter_book.sphinx, "build_sphinx", jupyter_book.sphinx.build_sphinx)
     assert scripts.build.main(["--jobs", "2", ".", "-W"]) == 0
     assert seen == {"args": ["build", ".", "-W"], "jobs": 2}
+
+
+def test_the_api_pages_are_read_in_one_process(scripts):
+    import yaml
+
+    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
+
+    def files(entries):
+        for entry in entries:
+            if "file" in entry:
+                yield entry["file"]
+            yield from files(entry.get("sections", []) + entry.get("chapters", []))
+
+    docnames = sorted([toc["root"], *files(toc["parts"])])
+    assert sum(n.startswith(scripts.speed.SERIAL_GROUP) for n in docnames) >= 2
+    # the book as it is: its API pages fall in one chunk of Sphinx's 2-process read
+    assert scripts.speed.in_one_chunk(docnames, 2)
+    # split between chunks (as if they came last): detected, and then read serially
+    renamed = sorted(n.replace("book/api/", "zz/api/") for n in docnames)
+    assert not scripts.speed.in_one_chunk(renamed, 2, prefix="zz/api/")

@@ -33,8 +33,11 @@ BOOK_FLAGS ?= -W -n --keep-going --all
 
 # Processes in which Sphinx reads and writes the pages (Jupyter Book v1's CLI has no -j:
 # scripts/jupyter_book_build.py runs `jupyter-book build` with Sphinx's parallel jobs;
-# 1 is the plain `jupyter-book build`).
-BOOK_SPHINX_JOBS ?= 2
+# 1 is the plain `jupyter-book build`). 1 by default: on this 2-core machine 2 cost ~25%
+# more CPU (pickled doctrees and environments, the main process still resolving every
+# page) and was not faster in any measurement (the API pages, most of the reading,
+# must be read by one process; see scripts/sphinx_speed.py).
+BOOK_SPHINX_JOBS ?= 1
 
 # Notebooks executed at a time by `make book` (scripts/execute_book.py), and steps of
 # `make test` run side by side (lint, unit tests, nbval, book build).

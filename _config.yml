@@ -92,10 +92,10 @@ sphinx:
     # scripts/sphinx_search.py: the search indexes math as typed words ("k33"), ranks the
     # chapters before the API reference and shows no raw TeX in its summaries.
     sphinx_search: scripts
-    # scripts/sphinx_speed.py: declares the two extensions that Jupyter Book loads and
-    # that declare nothing parallel-read safe (reviewed versions), so that `make book`
-    # reads the pages in two processes (scripts/jupyter_book_build.py --jobs), and builds
-    # the sidebar of the pages outside the toc (viewcode's sources) once per folder.
+    # scripts/sphinx_speed.py: builds the sidebar of the pages outside the toc (viewcode's
+    # sources) once per folder, and declares the two extensions that Jupyter Book loads
+    # and that declare nothing parallel-read safe (reviewed versions), so that
+    # `make book BOOK_SPHINX_JOBS=2` can read the pages in two processes.
     sphinx_speed: scripts
   # piezoavc.live.sphinx: one shared BokehJS in _static/bokeh/ for the live
   # (kernel-free) figures, loaded only by the pages that hold one.

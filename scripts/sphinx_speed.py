@@ -1,8 +1,8 @@
 """Local Sphinx extension (``sphinx: local_extensions`` in _config.yml): a faster build, the
 same book.
 
-1. Parallel reading. Sphinx reads the pages in several processes (``make book``:
-   scripts/jupyter_book_build.py ``--jobs``) only if every loaded extension declares
+1. Parallel reading. Sphinx reads the pages in several processes (``make book
+   BOOK_SPHINX_JOBS=2``: scripts/jupyter_book_build.py ``--jobs``; the default is one) only if every loaded extension declares
    ``parallel_read_safe``; otherwise it warns (an error under ``-W``) and reads them one by
    one. Two extensions that Jupyter Book v1 loads declare nothing, and both are safe, for
    these reasons (read from their code, at the versions of requirements.txt):

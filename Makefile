@@ -193,7 +193,7 @@ book-build:
 	@rm -rf $(BOOK_HTML)
 	@$(call timed,notebooks executed into the cache ($(BOOK_JOBS) at a time),\
 	  $(VPY) scripts/execute_book.py --jobs $(BOOK_JOBS))
-	@$(call timed,jupyter-book build ($(BOOK_SPHINX_JOBS) Sphinx processes),\
+	@$(call timed,jupyter-book build (Sphinx jobs: $(BOOK_SPHINX_JOBS)),\
 	  $(VPY) scripts/jupyter_book_build.py --jobs $(BOOK_SPHINX_JOBS) . $(BOOK_FLAGS))
 	@$(call timed,offline check of $(BOOK_HTML),$(VPY) scripts/check_offline.py $(BOOK_HTML))
 	@$(call timed,no stderr in chapter outputs,$(VPY) scripts/check_outputs.py $(BOOK_HTML))

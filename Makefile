@@ -32,6 +32,14 @@ BOOK_HTML  := _build/html
 # --all: re-read every page so that warnings of unchanged pages are raised again.
 BOOK_FLAGS ?= -W -n --keep-going --all
 
+# Processes in which Sphinx reads and writes the pages (Jupyter Book v1's CLI has no -j:
+# scripts/jupyter_book_build.py runs `jupyter-book build` with Sphinx's parallel jobs;
+# 1 is the plain `jupyter-book build`). 1 by default: on this 2-core machine 2 cost ~25%
+# more CPU (pickled doctrees and environments, the main process still resolving every
+# page) and was not faster in any measurement (the API pages, most of the reading,
+# must be read by one process; see scripts/sphinx_speed.py).
+BOOK_SPHINX_JOBS ?= 1
+
 # Notebooks executed at a time by `make book` (scripts/execute_book.py), and steps of
 # `make test` run side by side (lint, unit tests, nbval, book build).
 BOOK_JOBS ?= 2
@@ -109,8 +117,9 @@ venv-stale:
 # next step, which reinstalls the package alone when pyproject.toml changes.
 # The pins are installed by uv (pinned in the lock itself, installed first by pip):
 # `uv pip sync` installs exactly the lock in seconds where pip takes a minute, most of
-# which is compiling bytecode (uv leaves that to the first import; the derivation cache
-# step below imports the heavy packages once, before anything runs side by side). If uv
+# which is compiling bytecode (uv leaves that to the first import, which writes it under
+# .venv/pycache, see PYTHONPYCACHEPREFIX above; the derivation cache step below imports the
+# heavy packages once, before anything runs side by side). If uv
 # fails (no wheel for the platform, an index it cannot reach), pip installs the lock.
 $(DEPS_STAMP): requirements.txt $(VENV_FORCE)
 	@$(call timed,venv creation + pinned install,\
@@ -186,7 +195,9 @@ book-build:
 	@rm -rf $(BOOK_HTML)
 	@$(call timed,notebooks executed into the cache ($(BOOK_JOBS) at a time),\
 	  $(VPY) scripts/execute_book.py --jobs $(BOOK_JOBS))
-	@$(call timed,jupyter-book build,jupyter-book build . $(BOOK_FLAGS))
+	@$(call timed,jupyter-book build (Sphinx jobs: $(BOOK_SPHINX_JOBS)),\
+	  $(if $(filter 1,$(BOOK_SPHINX_JOBS)),jupyter-book build . $(BOOK_FLAGS),\
+	    $(VPY) scripts/jupyter_book_build.py --jobs $(BOOK_SPHINX_JOBS) . $(BOOK_FLAGS)))
 	@$(call timed,offline check of $(BOOK_HTML),$(VPY) scripts/check_offline.py $(BOOK_HTML))
 	@$(call timed,no stderr in chapter outputs,$(VPY) scripts/check_outputs.py $(BOOK_HTML))
 	@$(MAKE) --no-print-directory pdf

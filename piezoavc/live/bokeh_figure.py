@@ -81,6 +81,29 @@ const set_text = (div, text) => {
 };
 """
 
+# BokehJS 3.9 writes the text of every renderer's ``position`` style sheet (and of the
+# plot's CSS-variable sheets) at every paint, unchanged or not (``RendererView.update_position``
+# -> ``InlineStyleSheet.replace`` -> ``style.textContent = css``). Each write makes the
+# browser collect the page's style sheets again, and the next renderer's first CSS lookup
+# (``getComputedStyle``, for a ``--bk-*`` variable) recalculates the styles: that was a third
+# of a slider move's repaint. Writing a text equal to the sheet's is skipped, which changes
+# nothing the page shows; a changed text is written as before. Installed once per page (the
+# prototype is BokehJS's own, shared by its documents); without BokehJS (Node) it does nothing.
+_QUIET_STYLES = """
+if (typeof Bokeh !== "undefined" && typeof Bokeh.require === "function") {
+  const sheet = Bokeh.require("core/dom").InlineStyleSheet;
+  const proto = sheet == null ? null : sheet.prototype;
+  if (proto != null && typeof proto._update === "function" && !proto._update.piezoavc_unchanged_skipped) {
+    const write = proto._update;
+    const update = function (css) {
+      if (this.el == null || this.el.textContent !== css) write.call(this, css);
+    };
+    update.piezoavc_unchanged_skipped = true;
+    proto._update = update;
+  }
+}
+"""
+
 
 @cache
 def js_model(builder):
@@ -317,6 +340,7 @@ def render(figure: LiveFigure, **given):
     compute = f"""
 {_HELPERS}
 {_SET_TEXT}
+{_QUIET_STYLES}
 {function.source}
 {gather}
 const CURVES = {curves};

@@ -171,6 +171,13 @@ def _plot(figure: LiveFigure):
     plot.toolbar.logo = None
     plot.axis.axis_label_text_font_size = "12px"
     plot.axis.major_label_text_font_size = "11px"
+    # The axes on the canvas's overlay layer, above the plot (as at their default "guide"
+    # level, which is drawn after the glyphs): a slider move changes only glyph data, and
+    # BokehJS then repaints only the primary layer (grid, glyphs, annotations), leaving the
+    # axes' ticks and labels as painted, instead of laying out and measuring every tick
+    # label again at each move. A change of range (pan, zoom, reset) or of size repaints
+    # both layers, as before. Axes lie outside the frame (no clipping, as at "guide").
+    plot.axis.level = "overlay"
     return plot
 
 

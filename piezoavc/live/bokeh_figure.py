@@ -325,7 +325,21 @@ def render(figure: LiveFigure, **given):
             },
             name=f"{key}-marker",
         )
-        plot.scatter("x", "y", source=marker, size=9, color="color", line_color="black")
+        # Dots of 9 px drawn as ellipses of 9 screen pixels, which look as Scatter's circles
+        # of size 9: BokehJS's Scatter (and Circle) look up the visible points in a spatial
+        # index at every paint, building four Range1d models to do so, which cost more than
+        # the rest of painting the read-out markers; an ellipse is drawn without that.
+        plot.ellipse(
+            "x",
+            "y",
+            source=marker,
+            width=9,
+            height=9,
+            width_units="screen",
+            height_units="screen",
+            fill_color="color",
+            line_color="black",
+        )
         items.append(("dot", "#444444", f"read-out {figure.readout.symbol}"))
 
     parameters = list(figure.parameters) + ([figure.readout] if figure.readout else [])

@@ -66,11 +66,22 @@ const interp = (x, xs, ys) => {
 # element in its next frame, and if its size changes (one more line) BokehJS's resize
 # observer lays the figure out again, as before. An unchanged text is not written. Where
 # the Div has no view (the document's first callbacks; no BokehJS, as in the tests run by
-# Node) or the text holds TeX, which BokehJS typesets, the text is set as usual.
+# Node) or the text holds TeX, which BokehJS typesets, the text is set as usual. The Div's
+# view is looked up once (``Bokeh.index.find_one`` walks every view of the page) and kept
+# while it lives (a page-wide WeakMap keyed by the Div model).
 _SET_TEXT = """
+const DIV_VIEWS = globalThis.piezoavc_div_views || (globalThis.piezoavc_div_views = new WeakMap());
+const div_view = (div) => {
+  let view = DIV_VIEWS.get(div);
+  if (view == null || view.is_destroyed || view.model !== div) {
+    view = typeof Bokeh === "undefined" || Bokeh.index == null ? null : Bokeh.index.find_one(div);
+    if (view != null) DIV_VIEWS.set(div, view);
+  }
+  return view;
+};
 const set_text = (div, text) => {
   if (div.text === text) return;
-  const view = typeof Bokeh === "undefined" || Bokeh.index == null ? null : Bokeh.index.find_one(div);
+  const view = div_view(div);
   if (view == null || view.markup_el == null || div.render_as_text || typeof view.contains_tex_string !== "function"
       || view.contains_tex_string(text)) {
     div.text = text;

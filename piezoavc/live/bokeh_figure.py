@@ -189,6 +189,9 @@ def _plot(figure: LiveFigure):
     # label again at each move. A change of range (pan, zoom, reset) or of size repaints
     # both layers, as before. Axes lie outside the frame (no clipping, as at "guide").
     plot.axis.level = "overlay"
+    # Likewise the plot's (empty) title, which is painted at every repaint of its layer.
+    if plot.title is not None:
+        plot.title.level = "overlay"
     return plot
 
 

@@ -92,6 +92,43 @@ const set_text = (div, text) => {
 };
 """
 
+# New curve values written into the plotted columns, then one change event. Assigning a new
+# ``data`` object instead makes BokehJS compare it with the old one, look for models in it
+# (and schedule a recount of the document's models), send a document change event and, as
+# each renderer's CDSView listens to both the source's ``change`` and its ``data``
+# property, compute every renderer's view indices twice. ``src.change.emit()`` after an
+# in-place update is BokehJS's documented way to have a source redrawn; the renderers copy
+# the columns when they update, so no view keeps the arrays written here. The columns are
+# replaced as before when their length or type does not allow that (the first call).
+_UPDATE_COLUMNS = """
+const update_columns = (source, columns) => {
+  const data = source.data;
+  let in_place = true;
+  for (const k of CURVES) {
+    const column = data[k];
+    if (!(column instanceof Float64Array) || column.length !== columns[k].length || column === columns[k]) in_place = false;
+  }
+  if (in_place) {
+    for (const k of CURVES) data[k].set(columns[k]);
+    source.change.emit();
+  } else {
+    const fresh = {x: data.x};
+    for (const k of CURVES) fresh[k] = columns[k];
+    source.data = fresh;
+  }
+};
+const update_marker = (source, x, y, color) => {
+  const data = source.data;
+  if (Array.isArray(data.x) && Array.isArray(data.y) && data.x.length === x.length && data.y.length === y.length
+      && data.color === color) {
+    for (let i = 0; i < x.length; i++) { data.x[i] = x[i]; data.y[i] = y[i]; }
+    source.change.emit();
+  } else {
+    source.data = {x, y, color};
+  }
+};
+"""
+
 # BokehJS 3.9 writes the text of every renderer's ``position`` style sheet (and of the
 # plot's CSS-variable sheets) at every paint, unchanged or not (``RendererView.update_position``
 # -> ``InlineStyleSheet.replace`` -> ``style.textContent = css``). Each write makes the
@@ -376,6 +413,7 @@ def render(figure: LiveFigure, **given):
 {_HELPERS}
 {_SET_TEXT}
 {_QUIET_STYLES}
+{_UPDATE_COLUMNS}
 {function.source}
 {gather}
 const CURVES = {curves};
@@ -394,13 +432,11 @@ const at = call([{readout_x}]);
 const xs = src.data.x, n = xs.length, out = call(xs);
 {"const valid = out." + figure.valid + ";" if figure.valid else ""}
 {mask}
-const data = {{x: xs}};
-for (const k of CURVES) data[k] = out[k];
-src.data = data;
+update_columns(src, out);
 {limits_js}
 const ok = {"at." + figure.valid + "[0] > 0" if figure.valid else "true"};
-if (marker !== null) marker.data = {{x: ok ? CURVES.map(() => {readout_x}) : [], y: ok ? CURVES.map(k => at[k][0]) : [],
-  color: ok ? colors : []}};
+if (marker !== null) update_marker(marker, ok ? CURVES.map(() => {readout_x}) : [], ok ? CURVES.map(k => at[k][0]) : [],
+  ok ? colors : []);
 shade.visible = reached !== null && !bands.some(b => b.visible);
 """
     )

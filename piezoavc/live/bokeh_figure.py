@@ -66,11 +66,22 @@ const interp = (x, xs, ys) => {
 # element in its next frame, and if its size changes (one more line) BokehJS's resize
 # observer lays the figure out again, as before. An unchanged text is not written. Where
 # the Div has no view (the document's first callbacks; no BokehJS, as in the tests run by
-# Node) or the text holds TeX, which BokehJS typesets, the text is set as usual.
+# Node) or the text holds TeX, which BokehJS typesets, the text is set as usual. The Div's
+# view is looked up once (``Bokeh.index.find_one`` walks every view of the page) and kept
+# while it lives (a page-wide WeakMap keyed by the Div model).
 _SET_TEXT = """
+const DIV_VIEWS = globalThis.piezoavc_div_views || (globalThis.piezoavc_div_views = new WeakMap());
+const div_view = (div) => {
+  let view = DIV_VIEWS.get(div);
+  if (view == null || view.is_destroyed || view.model !== div) {
+    view = typeof Bokeh === "undefined" || Bokeh.index == null ? null : Bokeh.index.find_one(div);
+    if (view != null) DIV_VIEWS.set(div, view);
+  }
+  return view;
+};
 const set_text = (div, text) => {
   if (div.text === text) return;
-  const view = typeof Bokeh === "undefined" || Bokeh.index == null ? null : Bokeh.index.find_one(div);
+  const view = div_view(div);
   if (view == null || view.markup_el == null || div.render_as_text || typeof view.contains_tex_string !== "function"
       || view.contains_tex_string(text)) {
     div.text = text;
@@ -79,6 +90,66 @@ const set_text = (div, text) => {
   div.setv({text}, {silent: true});
   view.markup_el.innerHTML = text;
 };
+"""
+
+# New curve values written into the plotted columns, then one change event. Assigning a new
+# ``data`` object instead makes BokehJS compare it with the old one, look for models in it
+# (and schedule a recount of the document's models), send a document change event and, as
+# each renderer's CDSView listens to both the source's ``change`` and its ``data``
+# property, compute every renderer's view indices twice. ``src.change.emit()`` after an
+# in-place update is BokehJS's documented way to have a source redrawn; the renderers copy
+# the columns when they update, so no view keeps the arrays written here. The columns are
+# replaced as before when their length or type does not allow that (the first call).
+_UPDATE_COLUMNS = """
+const update_columns = (source, columns) => {
+  const data = source.data;
+  let in_place = true;
+  for (const k of CURVES) {
+    const column = data[k];
+    if (!(column instanceof Float64Array) || column.length !== columns[k].length || column === columns[k]) in_place = false;
+  }
+  if (in_place) {
+    for (const k of CURVES) data[k].set(columns[k]);
+    source.change.emit();
+  } else {
+    const fresh = {x: data.x};
+    for (const k of CURVES) fresh[k] = columns[k];
+    source.data = fresh;
+  }
+};
+const update_marker = (source, x, y, color) => {
+  const data = source.data;
+  if (Array.isArray(data.x) && Array.isArray(data.y) && data.x.length === x.length && data.y.length === y.length
+      && data.color === color) {
+    for (let i = 0; i < x.length; i++) { data.x[i] = x[i]; data.y[i] = y[i]; }
+    source.change.emit();
+  } else {
+    source.data = {x, y, color};
+  }
+};
+"""
+
+# BokehJS 3.9 writes the text of every renderer's ``position`` style sheet (and of the
+# plot's CSS-variable sheets) at every paint, unchanged or not (``RendererView.update_position``
+# -> ``InlineStyleSheet.replace`` -> ``style.textContent = css``). Each write makes the
+# browser collect the page's style sheets again, and the next renderer's first CSS lookup
+# (``getComputedStyle``, for a ``--bk-*`` variable) recalculates the styles: that was a third
+# of a slider move's repaint. Writing a text equal to the sheet's is skipped, which changes
+# nothing the page shows; a changed text is written as before. Installed once per page (the
+# prototype is BokehJS's own, shared by its documents); without BokehJS (Node) it does nothing.
+_QUIET_STYLES = """
+if (typeof Bokeh !== "undefined" && typeof Bokeh.require === "function") {
+  const sheet = Bokeh.require("core/dom").InlineStyleSheet;
+  const proto = sheet == null ? null : sheet.prototype;
+  if (proto != null && typeof proto._update === "function" && !proto._update.piezoavc_unchanged_skipped) {
+    const write = proto._update;
+    const update = function (css) {
+      if (this.el == null || this.el.textContent !== css) write.call(this, css);
+    };
+    update.piezoavc_unchanged_skipped = true;
+    proto._update = update;
+  }
+}
 """
 
 
@@ -149,6 +220,16 @@ def _plot(figure: LiveFigure):
     plot.toolbar.logo = None
     plot.axis.axis_label_text_font_size = "12px"
     plot.axis.major_label_text_font_size = "11px"
+    # The axes on the canvas's overlay layer, above the plot (as at their default "guide"
+    # level, which is drawn after the glyphs): a slider move changes only glyph data, and
+    # BokehJS then repaints only the primary layer (grid, glyphs, annotations), leaving the
+    # axes' ticks and labels as painted, instead of laying out and measuring every tick
+    # label again at each move. A change of range (pan, zoom, reset) or of size repaints
+    # both layers, as before. Axes lie outside the frame (no clipping, as at "guide").
+    plot.axis.level = "overlay"
+    # Likewise the plot's (empty) title, which is painted at every repaint of its layer.
+    if plot.title is not None:
+        plot.title.level = "overlay"
     return plot
 
 
@@ -296,7 +377,21 @@ def render(figure: LiveFigure, **given):
             },
             name=f"{key}-marker",
         )
-        plot.scatter("x", "y", source=marker, size=9, color="color", line_color="black")
+        # Dots of 9 px drawn as ellipses of 9 screen pixels, which look as Scatter's circles
+        # of size 9: BokehJS's Scatter (and Circle) look up the visible points in a spatial
+        # index at every paint, building four Range1d models to do so, which cost more than
+        # the rest of painting the read-out markers; an ellipse is drawn without that.
+        plot.ellipse(
+            "x",
+            "y",
+            source=marker,
+            width=9,
+            height=9,
+            width_units="screen",
+            height_units="screen",
+            fill_color="color",
+            line_color="black",
+        )
         items.append(("dot", "#444444", f"read-out {figure.readout.symbol}"))
 
     parameters = list(figure.parameters) + ([figure.readout] if figure.readout else [])
@@ -318,6 +413,8 @@ def render(figure: LiveFigure, **given):
     compute = f"""
 {_HELPERS}
 {_SET_TEXT}
+{_QUIET_STYLES}
+{_UPDATE_COLUMNS}
 {function.source}
 {gather}
 const CURVES = {curves};
@@ -336,13 +433,11 @@ const at = call([{readout_x}]);
 const xs = src.data.x, n = xs.length, out = call(xs);
 {"const valid = out." + figure.valid + ";" if figure.valid else ""}
 {mask}
-const data = {{x: xs}};
-for (const k of CURVES) data[k] = out[k];
-src.data = data;
+update_columns(src, out);
 {limits_js}
 const ok = {"at." + figure.valid + "[0] > 0" if figure.valid else "true"};
-if (marker !== null) marker.data = {{x: ok ? CURVES.map(() => {readout_x}) : [], y: ok ? CURVES.map(k => at[k][0]) : [],
-  color: ok ? colors : []}};
+if (marker !== null) update_marker(marker, ok ? CURVES.map(() => {readout_x}) : [], ok ? CURVES.map(k => at[k][0]) : [],
+  ok ? colors : []);
 shade.visible = reached !== null && !bands.some(b => b.visible);
 """
     )

@@ -156,7 +156,7 @@ if (typeof Bokeh !== "undefined" && typeof Bokeh.require === "function") {
 @cache
 def js_model(builder):
     """The JavaScript function of a figure's model (generated once per process, kept on disk:
-    :mod:`piezoavc.live._cache`)."""
+    ``piezoavc.live._cache``)."""
     from ._cache import js_function
 
     model = builder()

@@ -4,7 +4,7 @@ A slider move must show its new image within 50 ms (``benchmarks/bench_sliders.p
 So nothing static is drawn twice: the axes, ticks, labels, legend and reference curves
 are rendered once into an Agg buffer, and a move only restores that buffer, draws the
 live artists (curves, markers, shading) onto it (blitting) and encodes the pixels as a
-PNG (:class:`_PngEncoder`: zlib at level 1, re-deflating only the bands of rows that the
+PNG (``_PngEncoder``: zlib at level 1, re-deflating only the bands of rows that the
 move changed, so about 1 ms of CPU instead of 3-4 ms for the whole image),
 shown by an ``ipywidgets.Image``. The text read-out and
 the limit badge are HTML widgets, not pixels. Sliders send values while dragging

@@ -208,6 +208,7 @@ pdf: chromium
 	@$(call timed,whole-book PDF,$(VPY) scripts/build_pdf.py $(BOOK_HTML))
 
 # ----------------------------------------------------------------------- test
+# (No quote in a step's label: it is written inside quotes by `timed`.)
 # Lint, unit tests and nbval do not depend on one another: they run side by side (each is
 # mostly one process; the output of each is printed whole when it ends). nbval stores every
 # notebook it ran in the book's execution cache, and the book is built after it (executing
@@ -228,8 +229,8 @@ test:
 test-side-by-side: lint test-unit browser-checks-after-book
 
 browser-checks-after-book: book-after-nbval chromium
-	@$(call timed,pytest tests_browser -m 'not quiet' (beside the unit tests),\
-	  timeout 1800 $(VPY) -m pytest tests_browser -m 'not quiet')
+	@$(call timed,pytest tests_browser -m not-quiet: all but the timings (beside the unit tests),\
+	  timeout 1800 $(VPY) -m pytest tests_browser -m "not quiet")
 
 # (The book's MyST Markdown notebook pages, which nbval does not read, are executed into
 # the cache beside nbval.)

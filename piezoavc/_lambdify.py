@@ -302,7 +302,6 @@ def _prune(root: Path, keep: Path) -> None:
 
 def _store(path: Path, name: str, function, modules: str) -> None:
     import inspect
-    import tempfile
 
     import sympy
 
@@ -321,16 +320,24 @@ def _store(path: Path, name: str, function, modules: str) -> None:
         directory.mkdir(parents=True, exist_ok=True)
         if new_folder:
             _prune(directory.parent, directory)
-        descriptor, temporary = tempfile.mkstemp(dir=directory, prefix=f".{name}.", suffix=".tmp")
-        try:
-            with os.fdopen(descriptor, "w", encoding="utf-8") as handle:
-                handle.write(header + source)
-            os.replace(temporary, path)
-        except BaseException:
-            Path(temporary).unlink(missing_ok=True)
-            raise
+        write_atomically(path, (header + source).encode("utf-8"))
     except OSError as error:
         _warn_unwritable(str(directory), error.strerror or type(error).__name__)
+
+
+def write_atomically(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file renamed into place, so that a
+    concurrent reader sees the old file or the whole new one (raises ``OSError``)."""
+    import tempfile
+
+    descriptor, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(descriptor, "wb") as handle:
+            handle.write(data)
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
 
 
 def derived_function(modules="numpy", cse=False, fast_powers=False):

@@ -29,9 +29,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
-import os
 import pickle
-import tempfile
 from pathlib import Path
 
 __all__ = ["cache_folder", "cached_model", "expression_key", "js_function", "numeric_function"]
@@ -79,20 +77,13 @@ def _read(path: Path, key: str) -> bytes | None:
 
 
 def _write(path: Path, key: str, payload: bytes) -> None:
-    from .._lambdify import _warn_unwritable
+    from .._lambdify import _warn_unwritable, write_atomically
 
     header = b" ".join([_MAGIC, _FORMAT.encode(), key.encode(), hashlib.sha256(payload).hexdigest().encode()])
     directory = path.parent
     try:
         directory.mkdir(parents=True, exist_ok=True)
-        descriptor, temporary = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.", suffix=".tmp")
-        try:
-            with os.fdopen(descriptor, "wb") as handle:
-                handle.write(header + b"\n" + payload)
-            os.replace(temporary, path)
-        except BaseException:
-            Path(temporary).unlink(missing_ok=True)
-            raise
+        write_atomically(path, header + b"\n" + payload)
     except OSError as error:
         _warn_unwritable(str(directory), error.strerror or type(error).__name__)
 

@@ -135,9 +135,17 @@ $(DEPS_STAMP): requirements.txt $(VENV_FORCE)
 	  touch $@)
 
 # Editable install of the package, with the pinned setuptools (no build isolation).
-$(PKG_STAMP): $(DEPS_STAMP) pyproject.toml
+# Also a start-up hook in the venv's site-packages (scripts/lazy_rfc3987_syntax.py and a
+# .pth line importing it): rfc3987_syntax, which jsonschema imports for every process that
+# imports nbformat (kernels, pytest, the book build), builds its ~40 parsers when first
+# used rather than at import (1.5 s of CPU per process; the same answers).
+LAZY_HOOK := _piezoavc_lazy_rfc3987_syntax
+$(PKG_STAMP): $(DEPS_STAMP) pyproject.toml scripts/lazy_rfc3987_syntax.py
 	@$(call timed,editable install,\
 	  $(VPY) -m pip install -q --no-build-isolation --no-deps -e . && \
+	  site=$$($(VPY) -c 'import sysconfig; print(sysconfig.get_path("purelib"))') && \
+	  cp scripts/lazy_rfc3987_syntax.py "$$site/$(LAZY_HOOK).py" && \
+	  echo 'import $(LAZY_HOOK)' > "$$site/$(LAZY_HOOK).pth" && \
 	  $(VPY) -c 'import piezoavc; print("piezoavc imported from " + piezoavc.__file__)' && \
 	  touch $@)
 

@@ -2363,9 +2363,13 @@ def _optimise_once(req: Requirements, seed, popsize, maxiter, tol, refine, x0, h
     kept = [i for i, name in enumerate(names) if name not in skip]
     count = [0]
     last = [None]
-    # The evaluations of the latest points: the objective and the constraints ask for the same
-    # points (the population, and SLSQP's finite differences of both at the same steps).
+    # The masses and constraint rows of the latest points: the objective and the constraints
+    # ask for the same points (the population, and SLSQP's finite differences of both at the
+    # same steps), and differential evolution asks for the masses of the feasible trials after
+    # the constraints of all of them: those columns of an evaluated population are taken from
+    # it (``columns``, the latest population's), not evaluated again.
     memo = {}
+    columns = {}
 
     def run(x):
         x = np.asarray(x, dtype=float)
@@ -2378,16 +2382,25 @@ def _optimise_once(req: Requirements, seed, popsize, maxiter, tol, refine, x0, h
         if key not in memo:
             if len(memo) >= 64:
                 del memo[next(iter(memo))]
-            memo[key] = judge(to_designs(x, req), req)
+            column_keys = [x[:, j].tobytes() for j in range(x.shape[1])]
+            if x.shape[1] > 1 and all(k in columns for k in column_keys):
+                found = [columns[k] for k in column_keys]
+                memo[key] = (np.array([m for m, _ in found]), np.stack([g for _, g in found], axis=1))
+            else:
+                ev = judge(to_designs(x, req), req)
+                memo[key] = (ev.mass, np.clip(ev.constraints[kept], -10.0, 10.0))
+                if x.shape[1] > 1:
+                    mass, rows = memo[key]
+                    columns.clear()
+                    columns.update((k, (mass[j], rows[:, j])) for j, k in enumerate(column_keys))
         return memo[key], squeeze
 
     def objective(x):
-        ev, squeeze = run(x)
-        return ev.mass[0] if squeeze else ev.mass
+        (mass, _), squeeze = run(x)
+        return mass[0] if squeeze else mass
 
     def constraint(x):
-        ev, squeeze = run(x)
-        rows = np.clip(ev.constraints[kept], -10.0, 10.0)
+        (_, rows), squeeze = run(x)
         return rows[:, 0] if squeeze else rows
 
     integrality = np.array([True] + [False] * (len(bounds) - 1))

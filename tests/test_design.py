@@ -596,6 +596,69 @@ def test_a_search_asked_again_is_the_search_run_again():
     assert dz._kept_search.cache_info().misses == 2
 
 
+@pytest.mark.parametrize("robust", [False, True], ids=["nominal", "two perturbed systems"])
+def test_the_search_sees_the_evaluations_of_the_points_it_asks_for(monkeypatch, robust):
+    """Differential evolution asks for the constraints of a population and then for the masses
+    of its feasible trials: those come from the population's evaluation, and must be, bit for
+    bit, the masses and constraint rows of a fresh evaluation of the points asked for."""
+    import scipy.optimize
+
+    real = scipy.optimize.differential_evolution
+    asked = []
+
+    def recording(func, bounds, constraints, **options):
+        def objective(x):
+            value = func(x)
+            asked.append(("mass", np.array(x, copy=True), np.array(value, copy=True)))
+            return value
+
+        def rows(x):
+            value = constraints.fun(x)
+            asked.append(("rows", np.array(x, copy=True), np.array(value, copy=True)))
+            return value
+
+        nonlinear = scipy.optimize.NonlinearConstraint(rows, constraints.lb, constraints.ub)
+        return real(objective, bounds, constraints=nonlinear, **options)
+
+    monkeypatch.setattr(scipy.optimize, "differential_evolution", recording)
+    req = dz.Requirements(hub_load=250.0, target_db=6.0, zeta=0.02, length_limit=1.0)
+    req = req.with_(perturbations=dz.robustness_cases()[:2]) if robust else req
+    dz._optimise_once(req, seed=2, popsize=5, maxiter=8, tol=1e-3, refine=False, x0=None, hhc=True)
+    kept = [i for i, name in enumerate(dz.HHC_CONSTRAINTS) if name not in dz._HHC_BY_CONSTRUCTION]
+    variables = len(dz.HHC_SEARCH_BOUNDS)
+    subsets = 0
+    for kind, x, value in asked:
+        x = x.reshape(variables, -1)
+        fresh = dz.evaluate_hhc(dz.hhc_search_designs(x, req), req)
+        expected = fresh.mass if kind == "mass" else np.clip(fresh.constraints[kept], -10.0, 10.0)
+        assert np.array_equal(value, expected.reshape(value.shape), equal_nan=True), kind
+        subsets += kind == "mass" and 1 < x.shape[1] < 5 * variables
+    assert subsets > 0  # the masses of feasible trials only were asked for
+
+
+@pytest.mark.parametrize("controller", ["hhc", "loop"])
+@pytest.mark.parametrize("cases", [0, 3])
+def test_a_design_s_evaluation_does_not_depend_on_the_others_evaluated_with_it(controller, cases):
+    """What the search's reuse of a population's columns rests on: a design evaluated among
+    others, or among a subset of them, gets the same masses and constraints, bit for bit
+    (nominal, and a sub-problem with fewer perturbed systems than are stacked)."""
+    rng = np.random.default_rng(7)
+    hhc_ = controller == "hhc"
+    bounds = list((dz.HHC_SEARCH_BOUNDS if hhc_ else dz.SEARCH_BOUNDS).values())
+    to_designs, judge = (dz.hhc_search_designs, dz.evaluate_hhc) if hhc_ else (dz.search_designs, dz.evaluate)
+    req = dz.Requirements(hub_load=1000.0, target_db=10.0, zeta=0.02, length_limit=1.0)
+    req = req.with_(perturbations=tuple(dz.robustness_cases()[i] for i in (3, 100, 200)[:cases]))
+    lower, upper = np.array(bounds).T
+    for _ in range(3):
+        x = lower[:, None] + rng.random((len(bounds), 40)) * (upper - lower)[:, None]
+        x[0] = np.round(x[0])
+        every = judge(to_designs(x, req), req)
+        some = np.sort(rng.choice(40, size=int(rng.integers(2, 30)), replace=False))
+        part = judge(to_designs(x[:, some], req), req)
+        assert np.array_equal(every.mass[some], part.mass, equal_nan=True)
+        assert np.array_equal(every.constraints[:, some], part.constraints, equal_nan=True)
+
+
 def test_mass_model_against_a_hand_computation():
     req = dz.Requirements()
     d = dz.Design(n_piezo=10, t_piezo=1e-3, t_metal=0.2e-3, diameter=10e-3, a=60e-3, b=0.1, gain=1.0)

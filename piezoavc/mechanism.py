@@ -600,12 +600,10 @@ def actuator_force_symbolic():
     }
 
 
-@cache
+@derived_function(modules="math")
 def _actuator_force_numeric():
-    import sympy as sp
-
     forms = actuator_force_symbolic()
-    return sp.lambdify(forms["symbols"], forms["force_per_volt"], modules="math")
+    return forms["symbols"], forms["force_per_volt"]
 
 
 def actuator_force_per_volt(constants: StackConstants, mechanism: Mechanism = Mechanism()) -> float:

@@ -25,6 +25,7 @@ from functools import cache
 import numpy as np
 
 from . import _validate
+from ._lambdify import derived_function
 from .stack import Stack
 
 __all__ = [
@@ -50,14 +51,12 @@ def consistent_mass_symbolic():
     return sp.simplify((N * N.T).applyfunc(lambda f: sp.integrate(f, (z, 0, L))))
 
 
-@cache
+@derived_function(modules="numpy")
 def _mass_numeric():
-    import sympy as sp
-
     from .element import element_symbols
 
     _, L, _ = element_symbols()
-    return sp.lambdify(L, consistent_mass_symbolic(), modules="numpy")
+    return L, consistent_mass_symbolic()
 
 
 def _density(stack: Stack) -> float:

@@ -149,6 +149,14 @@ def test_rigid_limit_is_todays_numbers():
     assert piezoavc.feedback_stiffness(piezoavc.stack_constants()).Fs == pytest.approx(846160.45, rel=1e-8)
 
 
+def test_force_per_volt_of_the_rigid_rhombus_is_the_closed_form():
+    """f_V = -c2 tan(Psi) / c1 (eqs. 12-15) through the derived function (from the disk cache)."""
+    assert callable(getattr(mz._actuator_force_numeric, "builder", None))
+    for mech in (Mechanism(), Mechanism(0.06, 0.1), Mechanism(0.2943, 0.5877)):
+        _, _, c1, c2 = CONSTANTS
+        assert mz.actuator_force_per_volt(CONSTANTS, mech) == pytest.approx(-c2 * mech.tan_psi / c1, rel=1e-14)
+
+
 def test_stiff_links_converge_to_the_rigid_rhombus():
     rigid = np.array(piezoavc.feedback_stiffness(CONSTANTS, Mechanism()))
     errors = []

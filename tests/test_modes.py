@@ -17,6 +17,14 @@ def test_consistent_mass_is_the_textbook_matrix():
     assert sp.simplify(modes.consistent_mass_symbolic() - expected) == sp.zeros(3, 3)
 
 
+def test_numeric_consistent_mass_is_the_textbook_matrix_and_a_derived_function():
+    """The element mass of the modal solve (a derived function: from the disk cache, no SymPy)."""
+    assert callable(getattr(modes._mass_numeric, "builder", None))
+    for length in (1e-4, 0.37e-3, 2.0):
+        expected = length / 30 * np.array([[4.0, 2.0, -1.0], [2.0, 16.0, 2.0], [-1.0, 2.0, 4.0]])
+        assert np.allclose(np.asarray(modes._mass_numeric()(length), dtype=float), expected, rtol=1e-14, atol=0)
+
+
 def test_aluminium_rod_fixed_free():
     rod = piezoavc.Stack(n_layers=1, first_layer="metal", t_metal=0.1)
     got = modes.axial_frequencies_1d(rod, elements_per_layer=20)

@@ -173,14 +173,19 @@ chromium:
 # _build/html is removed first so that no page of an older build survives; the execution
 # cache _build/.jupyter_cache is kept (scripts/sphinx_execution_key.py empties it when
 # piezoavc, requirements.txt or the Python change).
-# The notebooks that are not in the cache are executed first, BOOK_JOBS at a time
-# (scripts/execute_book.py: as myst-nb executes them, into its cache); the build then
-# executes none.
+# The notebooks that are not in the cache are executed BOOK_JOBS at a time
+# (scripts/execute_book.py: as myst-nb executes them, into its cache) while the build reads
+# the pages that need no execution, and each notebook page once it is stored
+# (scripts/build_book.py, scripts/sphinx_overlap.py): the build executes none. (With
+# BOOK_SPHINX_JOBS > 1 or BOOK_OVERLAP=0: the execution first, then the build.)
 # (The venv and the JavaScript assets are independent: made side by side.)
 # A book built, whole and checked, from the tree as it is now (scripts/book_stamp.py: a
 # digest of every file git tracks or would track, and the Python) is not built again, so
 # `make test` after `make book` does not rebuild it; BOOK_FORCE=1 builds anyway.
 BOOK_FORCE ?= 0
+# BOOK_OVERLAP=0: the notebooks executed first, then the build (as with BOOK_SPHINX_JOBS > 1).
+BOOK_OVERLAP ?= 1
+BOOK_BESIDE := $(and $(filter 1,$(BOOK_OVERLAP)),$(filter 1,$(BOOK_SPHINX_JOBS)))
 book:
 	@$(MAKE) --no-print-directory -j2 --output-sync=target venv assets
 	@if [ "$(BOOK_FORCE)" != 1 ] && $(VPY) scripts/book_stamp.py check $(BOOK_HTML); then \
@@ -193,10 +198,13 @@ book:
 
 book-build:
 	@rm -rf $(BOOK_HTML)
-	@$(call timed,notebooks executed into the cache ($(BOOK_JOBS) at a time),\
-	  $(VPY) scripts/execute_book.py --jobs $(BOOK_JOBS))
-	@$(call timed,jupyter-book build (Sphinx jobs: $(BOOK_SPHINX_JOBS)),\
-	  $(if $(filter 1,$(BOOK_SPHINX_JOBS)),jupyter-book build . $(BOOK_FLAGS),\
+	@$(if $(BOOK_BESIDE),\
+	  $(call timed,notebooks executed into the cache ($(BOOK_JOBS) at a time) beside jupyter-book build,\
+	    $(VPY) scripts/build_book.py --jobs $(BOOK_JOBS) -- jupyter-book build . $(BOOK_FLAGS)),\
+	  $(call timed,notebooks executed into the cache ($(BOOK_JOBS) at a time),\
+	    $(VPY) scripts/execute_book.py --jobs $(BOOK_JOBS)))
+	@$(if $(BOOK_BESIDE),:,\
+	  $(call timed,jupyter-book build (Sphinx jobs: $(BOOK_SPHINX_JOBS)),\
 	    $(VPY) scripts/jupyter_book_build.py --jobs $(BOOK_SPHINX_JOBS) . $(BOOK_FLAGS)))
 	@$(call timed,offline check of $(BOOK_HTML),$(VPY) scripts/check_offline.py $(BOOK_HTML))
 	@$(call timed,no stderr in chapter outputs,$(VPY) scripts/check_outputs.py $(BOOK_HTML))

@@ -97,6 +97,10 @@ sphinx:
     # and that declare nothing parallel-read safe (reviewed versions), so that
     # `make book BOOK_SPHINX_JOBS=2` can read the pages in two processes.
     sphinx_speed: scripts
+    # scripts/sphinx_overlap.py: with scripts/build_book.py (make book), the pages that
+    # need no execution are read while scripts/execute_book.py executes the notebooks,
+    # and each notebook page once it is in the cache (never executed a second time).
+    sphinx_overlap: scripts
   # piezoavc.live.sphinx: one shared BokehJS in _static/bokeh/ for the live
   # (kernel-free) figures, loaded only by the pages that hold one.
   # sphinx.ext.autodoc + napoleon: book/api/*.md, from the numpydoc docstrings;

@@ -99,10 +99,31 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--myst-only", action="store_true", help="only the MyST Markdown pages (nbval runs the .ipynb in make test)"
     )
+    parser.add_argument(
+        "--progress",
+        help="append what is executed and stored to this file (scripts/sphinx_overlap.py reads it: "
+        "the book build beside the execution, scripts/build_book.py)",
+    )
     parser.add_argument("notebooks", nargs="*")
     args = parser.parse_args(argv)
     if args.jobs < 1:
         parser.error(f"--jobs must be >= 1, got {args.jobs}")
+    if args.progress is None:
+        return _main(args, lambda event, value="": None)
+    from sphinx_overlap import write_event
+
+    progress = Path(args.progress)
+    progress.parent.mkdir(parents=True, exist_ok=True)
+    progress.write_text("", encoding="utf-8")
+    write_event(progress, "pid", os.getpid())
+    try:
+        return _main(args, lambda event, value="": write_event(progress, event, value))
+    finally:
+        write_event(progress, "end")
+
+
+def _main(args: argparse.Namespace, event) -> int:
+    """The execution; ``event(name, value)`` is told what is to execute and what is stored."""
 
     import sphinx_execution_key
     from jupyter_cache import get_cache
@@ -111,6 +132,7 @@ def main(argv: list[str] | None = None) -> int:
     config = _config()
     if config.get("execute_notebooks", "auto") != "cache":
         print("execute_book: _config.yml does not use the execution cache; nothing to do")
+        event("start")
         return 0
     cache_dir = Path(args.cache).resolve()
     # The build's own staleness check (it empties a cache made by other sources).
@@ -143,6 +165,9 @@ def main(argv: list[str] | None = None) -> int:
         f"execute_book: {len(paths) - len(todo)} notebook(s) in the cache, {len(todo)} to execute "
         f"({args.jobs} at a time)"
     )
+    for path in todo:
+        event("todo", path)
+    event("start")
     if not todo:
         return 0
     timeout, allow_errors = int(config.get("timeout", 30)), bool(config.get("allow_errors", False))
@@ -158,6 +183,7 @@ def main(argv: list[str] | None = None) -> int:
             if error is not None:
                 failed.append(name)
                 print(f"execute_book: {name} FAILED after {seconds:.1f} s\n{error}", file=sys.stderr)
+                event("failed", path)
                 continue
             with sphinx_execution_key.locked(cache_dir):
                 if path.endswith(".md"):
@@ -169,6 +195,7 @@ def main(argv: list[str] | None = None) -> int:
                     check_validity=False,
                     overwrite=True,
                 )
+            event("done", path)
             print(f"execute_book: {name} executed in {seconds:.1f} s, cached")
     print(f"execute_book: {len(todo) - len(failed)} executed in {time.perf_counter() - start:.1f} s wall")
     if failed:

@@ -49,15 +49,42 @@ same book.
    of it is made once per folder and reused (the same HTML: the theme then processes it
    for each page as before). The pages of the book, each with its own "current" entry,
    are not concerned.
+3. The sidebar's navigation without copying what it drops. The sidebar asks for the
+   navigation with ``titles_only``: of each page's table of contents only its title (and
+   the toctrees below it) is kept. Sphinx copies each page's whole table of contents first
+   (for the pages above the current one, a deep copy), the API reference's hundreds of
+   entries included, on every page, and then drops all but the titles. Here, for
+   ``titles_only``, it copies a reduced table of contents instead: the top-level titles
+   and the toctrees directly under them, which is all that the titles-only step keeps
+   (made once per page of the book, checked against Sphinx's own). A table of contents of
+   another shape (an ``only`` node, a toctree deeper down) is copied whole, as before.
+   The same navigation HTML.
+
+4. Cross-references by number (``{numref}``) resolved without unpickling the target's
+   page each time: Sphinx loads the target page's doctree for every reference to read the
+   target node's type and ids; it is loaded once per page and only read (kept while the
+   page's stored doctree is the same object). The same HTML.
+
+5. pybtex's plugin look-up (a citation style for every citation reference) scans every
+   installed distribution's entry points at each call: the installed entry points are
+   looked up once per (group, name) (plugins registered at run time, such as
+   scripts/sphinx_bibstyle.py's style, still first). The same classes.
 """
 
 from __future__ import annotations
 
+import functools
 import posixpath
+import threading
 from importlib.metadata import version
 
+import pybtex.plugin as pybtex_plugin
+import sphinx.environment.adapters.toctree as toctree_adapter
+from docutils import nodes
+from sphinx import addnodes
 from sphinx.application import Sphinx
 from sphinx.builders import Builder
+from sphinx.domains.std import StandardDomain
 from sphinx.util.parallel import make_chunks
 
 #: ``{extension module: (distribution, version reviewed)}``
@@ -137,7 +164,125 @@ def _share_toctree(app: Sphinx, pagename, templatename, context, doctree) -> Non
     context["toctree"] = shared_toctree
 
 
+class _TitlesOnly(threading.local):
+    active = False
+
+
+_TITLES_ONLY = _TitlesOnly()
+_toctree_standard_entry = toctree_adapter._toctree_standard_entry
+_entries_from_toctree = toctree_adapter._entries_from_toctree
+#: ``{id(table of contents): (the table of contents, its reduced form or None)}``
+_REDUCED: dict[int, tuple] = {}
+
+
+def reduced_toc(toc):
+    """The part of a page's table of contents that Sphinx's ``titles_only`` keeps, or
+    ``None`` when its shape is not the one handled (then it is copied whole)."""
+    if any(True for _ in toc.findall(addnodes.only)):
+        return None
+    kept = 0
+    reduced = toc.copy()
+    for top_level in toc.children:
+        if not isinstance(top_level, nodes.list_item) or not 1 <= len(top_level) <= 2:
+            return None
+        if not isinstance(top_level[0], addnodes.compact_paragraph):
+            return None
+        if any(True for _ in top_level[0].findall(addnodes.toctree)):
+            return None
+        item = top_level.copy()
+        item.append(top_level[0].deepcopy())
+        if len(top_level) == 2:
+            sub = top_level[1]
+            if not isinstance(sub, nodes.bullet_list):
+                return None
+            direct = [child for child in sub.children if isinstance(child, addnodes.toctree)]
+            kept += len(direct)
+            reduced_sub = sub.copy()
+            reduced_sub.extend(child.copy() for child in direct)
+            item.append(reduced_sub)
+        reduced.append(item)
+    if kept != sum(1 for _ in toc.findall(addnodes.toctree)):
+        return None  # a toctree deeper down: Sphinx's depth pruning may drop it
+    return reduced
+
+
+def _reduced(toc):
+    entry = _REDUCED.get(id(toc))
+    if entry is None or entry[0] is not toc:
+        entry = _REDUCED[id(toc)] = (toc, reduced_toc(toc))
+    return entry[1]
+
+
+def _entries_titles_aware(env, prune, titles_only, *args, **kwargs):
+    previous = _TITLES_ONLY.active
+    _TITLES_ONLY.active = bool(titles_only)
+    try:
+        return _entries_from_toctree(env, prune, titles_only, *args, **kwargs)
+    finally:
+        _TITLES_ONLY.active = previous
+
+
+def _standard_entry_reduced(title, ref, maxdepth, toc, *args, **kwargs):
+    if _TITLES_ONLY.active:
+        reduced = _reduced(toc)
+        if reduced is not None:
+            toc = reduced
+    return _toctree_standard_entry(title, ref, maxdepth, toc, *args, **kwargs)
+
+
+_resolve_numref_xref = StandardDomain._resolve_numref_xref
+
+
+class _ReadOnlyDoctrees:
+    """``env`` as _resolve_numref_xref sees it: ``get_doctree`` unpickles a page once."""
+
+    def __init__(self, env):
+        self._env = env
+
+    def __getattr__(self, name):
+        return getattr(self._env, name)
+
+    def get_doctree(self, docname):
+        cache = self._env.__dict__.setdefault("_piezoavc_read_only_doctrees", {})
+        pickled = self._env._pickled_doctree_cache.get(docname)
+        entry = cache.get(docname)
+        if entry is None or pickled is None or entry[0] is not pickled:
+            doctree = self._env.get_doctree(docname)
+            cache[docname] = entry = (self._env._pickled_doctree_cache.get(docname), doctree)
+        return entry[1]
+
+
+def _resolve_numref_read_only(self, env, *args, **kwargs):
+    return _resolve_numref_xref(self, _ReadOnlyDoctrees(env), *args, **kwargs)
+
+
+_load_entry_point = pybtex_plugin._load_entry_point
+
+
+@functools.cache
+def _installed_entry_point(group, name):
+    for entry_point in pybtex_plugin.entry_points(group=group, name=name):
+        return entry_point.load()
+    return None
+
+
+def _load_entry_point_once(group, name, use_aliases=False):
+    groups = [group, group + ".aliases"] if use_aliases else [group]
+    for search_group in groups:
+        klass = pybtex_plugin._RUNTIME_PLUGINS.get(search_group, {}).get(name)
+        if klass is not None:
+            return klass
+        klass = _installed_entry_point(search_group, name)
+        if klass is not None:
+            return klass
+    raise pybtex_plugin.PluginNotFound(group, name)
+
+
 def setup(app: Sphinx) -> dict:
+    toctree_adapter._entries_from_toctree = _entries_titles_aware
+    toctree_adapter._toctree_standard_entry = _standard_entry_reduced
+    StandardDomain._resolve_numref_xref = _resolve_numref_read_only
+    pybtex_plugin._load_entry_point = _load_entry_point_once
     Builder._read_parallel = _read_parallel_if_identical
     app.connect("builder-inited", _on_builder_inited)
     app.connect("env-updated", _drop_unused_viewcode_modules)

@@ -139,3 +139,128 @@ def test_the_api_pages_are_read_in_one_process(scripts):
     # split between chunks (as if they came last): detected, and then read serially
     renamed = sorted(n.replace("book/api/", "zz/api/") for n in docnames)
     assert not scripts.speed.in_one_chunk(renamed, 2, prefix="zz/api/")
+
+
+def _toc(*items):
+    from docutils import nodes
+
+    toc = nodes.bullet_list()
+    toc.extend(items)
+    return toc
+
+
+def _entry(ref, anchor, title, *children):
+    from docutils import nodes
+    from sphinx import addnodes
+
+    reference = nodes.reference("", "", nodes.Text(title), internal=True, refuri=ref, anchorname=anchor)
+    item = nodes.list_item("", addnodes.compact_paragraph("", "", reference))
+    if children:
+        item.append(_toc(*children))
+    return item
+
+
+def _tocs():
+    from sphinx import addnodes
+
+    def toctree(*refs, **options):
+        return addnodes.toctree(entries=[(None, ref) for ref in refs], **options)
+
+    return {
+        # a page with sections, one of them with subsections, and a toctree under its title
+        "a": _toc(
+            _entry(
+                "a",
+                "",
+                "A",
+                _entry("a", "#s1", "S1", _entry("a", "#s11", "S11")),
+                _entry("a", "#s2", "S2"),
+                toctree("c", "d"),
+            ),
+        ),
+        "b": _toc(_entry("b", "", "B", _entry("b", "#x", "X", _entry("b", "#y", "Y", _entry("b", "#z", "Z"))))),
+        "c": _toc(_entry("c", "", "C")),
+        # a toctree deeper down (in a section): copied whole, as Sphinx does
+        "d": _toc(_entry("d", "", "D", _entry("d", "#t", "T", toctree("e")))),
+        "e": _toc(_entry("e", "", "E", _entry("e", "#u", "U"))),
+    }
+
+
+@pytest.mark.parametrize("titles_only", [True, False])
+@pytest.mark.parametrize("collapse", [False, True])
+@pytest.mark.parametrize("ancestors", [frozenset(), frozenset({"a", "d"})])
+@pytest.mark.parametrize("tocdepth", [0, 1, 2])
+def test_the_titles_only_navigation_is_sphinxs(scripts, monkeypatch, titles_only, collapse, ancestors, tocdepth):
+    import sphinx.environment.adapters.toctree as adapter
+    from sphinx import addnodes
+    from sphinx.util.matching import Matcher
+    from sphinx.util.tags import Tags
+
+    tocs = _tocs()
+    env = SimpleNamespace(tocs=tocs, metadata={name: {"tocdepth": tocdepth} for name in tocs}, titles={})
+    root = addnodes.toctree(entries=[(None, "a"), (None, "b")], includehidden=True)
+
+    def navigation(entries, standard):
+        monkeypatch.setattr(adapter, "_entries_from_toctree", entries)
+        monkeypatch.setattr(adapter, "_toctree_standard_entry", standard)
+        result = adapter._entries_from_toctree(
+            env, True, titles_only, collapse, True, Tags(), ancestors, Matcher([]), Matcher([]), root, []
+        )
+        return [node.pformat() for node in result]
+
+    before = [toc.pformat() for toc in tocs.values()]
+    sphinx_own = navigation(scripts.speed._entries_from_toctree, scripts.speed._toctree_standard_entry)
+    reduced = navigation(scripts.speed._entries_titles_aware, scripts.speed._standard_entry_reduced)
+    assert reduced == sphinx_own
+    assert [toc.pformat() for toc in tocs.values()] == before  # the stored tables of contents untouched
+    if titles_only:
+        joined = "".join(reduced)
+        assert "S11" not in joined and "S1" not in joined and ">\n                A\n" in joined
+
+
+def test_the_reduced_table_of_contents_keeps_titles_and_toctrees(scripts):
+    from sphinx import addnodes
+
+    tocs = _tocs()
+    reduced = scripts.speed.reduced_toc(tocs["a"])
+    assert reduced.astext().strip() == "A"
+    assert [n["entries"] for n in reduced.findall(addnodes.toctree)] == [[(None, "c"), (None, "d")]]
+    assert scripts.speed.reduced_toc(tocs["d"]) is None  # toctree in a section
+    only = _toc(addnodes.only("", tocs["c"][0].deepcopy(), expr="html"))
+    assert scripts.speed.reduced_toc(only) is None
+
+
+def test_a_numref_target_page_is_unpickled_once(scripts):
+    loads = []
+
+    class Env:
+        def __init__(self):
+            self._pickled_doctree_cache = {"a": b"one"}
+
+        def get_doctree(self, docname):
+            loads.append(docname)
+            return SimpleNamespace(ids={"x": docname + "-node"}, loaded=len(loads))
+
+    env = Env()
+    read_only = scripts.speed._ReadOnlyDoctrees(env)
+    assert read_only.get_doctree("a") is read_only.get_doctree("a")
+    assert loads == ["a"]
+    assert scripts.speed._ReadOnlyDoctrees(env).get_doctree("a").loaded == 1  # kept on the environment
+    env._pickled_doctree_cache["a"] = b"two"  # the page read again: loaded again
+    assert read_only.get_doctree("a").loaded == 2
+    assert read_only._pickled_doctree_cache is env._pickled_doctree_cache  # the rest is env's own
+
+
+def test_pybtex_plugins_are_the_same_classes(scripts, monkeypatch):
+    import pybtex.plugin
+
+    for group, default in pybtex.plugin._DEFAULT_PLUGINS.items():
+        assert scripts.speed._load_entry_point_once(group, default) is scripts.speed._load_entry_point(group, default)
+    # a plugin registered at run time (scripts/sphinx_bibstyle.py's style) comes first, as in pybtex
+    group = "pybtex.style.formatting"
+    style = type("Style", (), {})
+    monkeypatch.setitem(pybtex.plugin._RUNTIME_PLUGINS, group, {"plain": style})
+    assert scripts.speed._load_entry_point_once(group, "plain", True) is style
+    assert scripts.speed._load_entry_point(group, "plain", True) is style
+    with pytest.raises(pybtex.plugin.PluginNotFound):
+        scripts.speed._load_entry_point_once(group, "no-such-style", True)

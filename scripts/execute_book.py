@@ -23,7 +23,13 @@ In ``make test`` the notebooks come from nbval (``--nbval-book-cache``, see
 ``conftest.py``), which stores every notebook it ran in this cache: this script then
 executes only the MyST pages (and a notebook whose nbval run failed or was skipped).
 
-Usage: ``python scripts/execute_book.py [--jobs N] [notebook ...]`` (default: every
+In ``make book`` the book build runs beside this script (``scripts/build_book.py``):
+``--progress FILE`` appends to FILE the notebooks it will execute (once the cache is
+checked), then each one's ``done`` once it is stored (``failed`` if it raised), so that
+the build reads each notebook page only once it is in the cache
+(``scripts/sphinx_overlap.py``).
+
+Usage: ``python scripts/execute_book.py [--jobs N] [--progress FILE] [notebook ...]`` (default: every
 ``notebooks/*.ipynb``, ``book/*.ipynb`` and MyST notebook ``book/*.md``).
 """
 

@@ -190,3 +190,54 @@ def test_myst_nb_never_executes_a_notebook_missing_from_the_cache(overlap, tmp_p
 def test_build_book_rejects_bad_arguments(overlap, argv, message):
     with pytest.raises((ValueError, SystemExit), match=message):
         overlap.driver.main(argv)
+
+
+# The progress file's lines as scripts/sphinx_overlap.py documents them (written here
+# without importing Sphinx: the fakes start in a moment).
+_FAKE_EXECUTE = """
+import os, sys, time
+progress = sys.argv[sys.argv.index("--progress") + 1]
+def event(line):
+    with open(progress, "a") as stream:
+        stream.write(line + "\\n")
+open(progress, "w").close()
+event(f"pid {{os.getpid()}}")
+time.sleep(0.3)
+event("todo /nb")
+event("start")
+time.sleep(0.3)
+event("{last} /nb")
+event("end")
+sys.exit({code})
+"""
+
+_FAKE_BUILD = """
+import os, sys
+lines = open(os.environ["PIEZOAVC_EXECUTION_PROGRESS"]).read().splitlines()
+assert "start" in lines, "the build started before execute_book listed its notebooks"
+sys.exit({code})
+"""
+
+
+@pytest.mark.parametrize(
+    ("last", "execute_code", "build_code", "expected"),
+    [("done", 0, 0, 0), ("failed", 1, 2, 1), ("done", 0, 3, 3)],
+)
+def test_build_book_runs_the_build_beside_the_execution(
+    overlap, tmp_path, monkeypatch, capsys, last, execute_code, build_code, expected
+):
+    assert overlap.ext.PROGRESS_ENV == "PIEZOAVC_EXECUTION_PROGRESS"
+    (tmp_path / "scripts").mkdir()
+    (tmp_path / "scripts" / "execute_book.py").write_text(_FAKE_EXECUTE.format(last=last, code=execute_code))
+    build = tmp_path / "build.py"
+    build.write_text(_FAKE_BUILD.format(code=build_code))
+    monkeypatch.setattr(overlap.driver, "ROOT", tmp_path)
+    progress = tmp_path / "progress"
+    assert (
+        overlap.driver.main(["--jobs", "2", "--progress", str(progress), "--", sys.executable, str(build)]) == expected
+    )
+    out = capsys.readouterr()
+    assert "scripts/execute_book.py (exit" in out.out and f"build.py (exit {build_code})" in out.out
+    assert overlap.ext.Progress.read(progress).ended
+    if last == "failed":
+        assert "notebooks failed: /nb" in out.err

@@ -11,11 +11,16 @@ need no execution (the API reference, the back matter). Here both start together
    package's sources (emptying it when stale), lists the notebooks it will execute in
    FILE, and executes them, writing each one's "done" (or "failed") there once it is
    stored;
-2. once that list is written (the cache checked: the build never sees a cache being
-   emptied), the build command runs with ``PIEZOAVC_EXECUTION_PROGRESS=FILE``:
-   ``scripts/sphinx_overlap.py`` has Sphinx read every other page first, then each
-   notebook page once it is stored, and fail (never execute it a second time) if one is
-   not.
+2. at the same time the build command runs with ``PIEZOAVC_EXECUTION_PROGRESS=FILE``
+   (Sphinx's start-up, a few seconds of imports, beside execute_book's):
+   ``scripts/sphinx_overlap.py`` has Sphinx wait for that list before it reads any page,
+   then read every other page first, then each notebook page once it is stored, and fail
+   (never execute it a second time) if one is not. (The build's own check of the cache,
+   ``scripts/sphinx_execution_key.py``, and execute_book's take the same lock and compute
+   the same fingerprint: whichever comes second finds the cache current.)
+
+This script writes execute_book's process id into FILE before the build starts, so that
+the build stops waiting if execute_book dies before writing anything.
 
 The exit status is the first failure's (execute_book's, else the build's), 0 if both
 passed; the wall and CPU time of each (its reaped processes: the kernels included) is
@@ -34,7 +39,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
 
-from sphinx_overlap import PROGRESS_ENV, Progress, wait_until  # noqa: E402
+from sphinx_overlap import PROGRESS_ENV, Progress, write_event  # noqa: E402
 
 
 def _report(label: str, start: float, usage) -> None:
@@ -71,17 +76,15 @@ def main(argv: list[str] | None = None) -> int:
             str(progress),
         ]
     )
-    # The build starts once execute_book has checked the cache and listed its notebooks
-    # (or ended: it failed before, and the build is not started).
-    listed = wait_until(progress, lambda p: p.started or p.ended or execute.poll() is not None)
+    write_event(progress, "pid", execute.pid)
     codes = {}
-    if not listed.started:
-        _, status, usage = os.wait4(execute.pid, 0)
-        _report("scripts/execute_book.py", start, usage)
-        print("build_book: scripts/execute_book.py ended before listing its notebooks: no build", file=sys.stderr)
-        return os.waitstatus_to_exitcode(status) or 1
     build_start = time.perf_counter()
-    builder = subprocess.Popen(build, env={**os.environ, PROGRESS_ENV: str(progress)})
+    try:
+        builder = subprocess.Popen(build, env={**os.environ, PROGRESS_ENV: str(progress)})
+    except OSError:
+        execute.terminate()  # the build cannot start (no such command): the execution is not left running
+        execute.wait()
+        raise
     running = {execute.pid: "scripts/execute_book.py", builder.pid: " ".join(build)}
     starts = {execute.pid: start, builder.pid: build_start}
     while running:

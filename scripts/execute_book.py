@@ -118,9 +118,8 @@ def main(argv: list[str] | None = None) -> int:
         return _main(args, lambda event, value="": None)
     from sphinx_overlap import write_event
 
-    progress = Path(args.progress)
+    progress = Path(args.progress)  # appended to (scripts/build_book.py empties it first)
     progress.parent.mkdir(parents=True, exist_ok=True)
-    progress.write_text("", encoding="utf-8")
     write_event(progress, "pid", os.getpid())
     try:
         return _main(args, lambda event, value="": write_event(progress, event, value))

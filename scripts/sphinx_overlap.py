@@ -25,8 +25,9 @@ build that reads them in name order, once the ``?v=`` hashes of the assets are
 removed). Without the environment variable (a plain ``jupyter-book build .``, nbval's
 ``make test``) the extension does nothing.
 
-The progress file is a text file, one event a line, appended by execute_book alone
-(each line written whole and flushed)::
+The progress file is a text file, one event a line, appended by execute_book (each line
+written whole and flushed; scripts/build_book.py writes the first, execute_book's process
+id, before it starts the build)::
 
     pid 1234          execute_book's process id (a dead process ends the wait)
     todo /abs/path    a notebook it will execute (one line each)

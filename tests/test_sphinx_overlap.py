@@ -200,7 +200,6 @@ progress = sys.argv[sys.argv.index("--progress") + 1]
 def event(line):
     with open(progress, "a") as stream:
         stream.write(line + "\\n")
-open(progress, "w").close()
 event(f"pid {{os.getpid()}}")
 time.sleep(0.3)
 event("todo /nb")
@@ -214,7 +213,8 @@ sys.exit({code})
 _FAKE_BUILD = """
 import os, sys
 lines = open(os.environ["PIEZOAVC_EXECUTION_PROGRESS"]).read().splitlines()
-assert "start" in lines, "the build started before execute_book listed its notebooks"
+# execute_book's pid is in the file before the build starts (the build's wait ends if it dies)
+assert any(line.startswith("pid ") for line in lines), lines
 sys.exit({code})
 """
 
@@ -241,3 +241,13 @@ def test_build_book_runs_the_build_beside_the_execution(
     assert overlap.ext.Progress.read(progress).ended
     if last == "failed":
         assert "notebooks failed: /nb" in out.err
+
+
+def test_build_book_stops_the_execution_when_the_build_cannot_start(overlap, tmp_path, monkeypatch):
+    (tmp_path / "scripts").mkdir()
+    (tmp_path / "scripts" / "execute_book.py").write_text("import time\ntime.sleep(60)\n")
+    monkeypatch.setattr(overlap.driver, "ROOT", tmp_path)
+    started = time.perf_counter()
+    with pytest.raises(FileNotFoundError):
+        overlap.driver.main(["--progress", str(tmp_path / "p"), "--", str(tmp_path / "no-such-command")])
+    assert time.perf_counter() - started < 30

@@ -135,7 +135,9 @@ const update_marker = (source, x, y, color) => {
 # browser collect the page's style sheets again, and the next renderer's first CSS lookup
 # (``getComputedStyle``, for a ``--bk-*`` variable) recalculates the styles: that was a third
 # of a slider move's repaint. Writing a text equal to the sheet's is skipped, which changes
-# nothing the page shows; a changed text is written as before. Installed once per page (the
+# nothing the page shows; a changed text is written as before. The text last written is
+# kept on the sheet (BokehJS writes its element only here), as reading the element's
+# ``textContent`` back at every paint cost more than the comparison. Installed once per page (the
 # prototype is BokehJS's own, shared by its documents); without BokehJS (Node) it does nothing.
 _QUIET_STYLES = """
 if (typeof Bokeh !== "undefined" && typeof Bokeh.require === "function") {
@@ -144,7 +146,9 @@ if (typeof Bokeh !== "undefined" && typeof Bokeh.require === "function") {
   if (proto != null && typeof proto._update === "function" && !proto._update.piezoavc_unchanged_skipped) {
     const write = proto._update;
     const update = function (css) {
-      if (this.el == null || this.el.textContent !== css) write.call(this, css);
+      if (this.el != null && this.piezoavc_css === css) return;
+      write.call(this, css);
+      this.piezoavc_css = css;
     };
     update.piezoavc_unchanged_skipped = true;
     proto._update = update;

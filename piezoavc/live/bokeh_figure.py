@@ -156,6 +156,60 @@ if (typeof Bokeh !== "undefined" && typeof Bokeh.require === "function") {
 }
 """
 
+# BokehJS 3.9 checks at every repaint whether an axis still fits its side panel
+# (``PlotView._invalidate_layout_if_needed`` -> ``SideLayout.has_size_changed`` ->
+# ``AxisView.get_size``), and again within the paint when a data change has asked for the
+# data ranges to be updated: each check computes the ticks, formats every tick label,
+# looks up its CSS text properties and measures it. That was half of a slider move's
+# repaint, and a slider changes nothing it depends on. The size is kept here while what
+# it is computed from is unchanged: the axis's range and cross range (start, end), its
+# location, the panel's side, the axis model and its ticker and formatter (any change of
+# theirs forgets the size), and whether its label views have finished (a TeX label that
+# is typeset later changes the size). A pan, zoom, reset or any property change measures
+# as before. (Page CSS that changes the ``--bk-*`` text variables while the ranges stay is
+# seen at the next range change or resize, as the axes, on the overlay layer, are
+# repainted only then.) Installed once per page; without BokehJS (Node) it does nothing.
+_AXIS_SIZE = """
+if (typeof Bokeh !== "undefined" && typeof Bokeh.require === "function") {
+  const module = Bokeh.require("models/axes/axis");
+  const proto = module == null || module.AxisView == null ? null : module.AxisView.prototype;
+  if (proto != null && typeof proto.get_size === "function" && !proto.get_size.piezoavc_kept) {
+    const measure = proto.get_size;
+    const sizes = new WeakMap();
+    const finished = (view) => view == null || typeof view.has_finished !== "function" || view.has_finished();
+    const get_size = function () {
+      const model = this.model;
+      let state = sizes.get(this);
+      if (state === undefined) {
+        state = {key: null, size: null, watched: new Set()};
+        sizes.set(this, state);
+      }
+      for (const watched of [model, model.ticker, model.formatter]) {
+        if (watched != null && !state.watched.has(watched)) {
+          state.watched.add(watched);
+          this.connect(watched.change, () => { state.key = null; });
+        }
+      }
+      const [range, cross] = this.ranges;
+      let labels = finished(this._axis_label_view);
+      for (const view of this._major_label_views.values()) labels = labels && finished(view);
+      const key = [range.start, range.end, cross.start, cross.end, this.loc, this.panel.side, model.visible,
+                   model.fixed_location, model.ticker, model.formatter, labels];
+      const kept = state.key;
+      if (kept !== null && kept.length === key.length && kept.every((v, i) => v === key[i] || (v !== v && key[i] !== key[i]))) {
+        return {...state.size};
+      }
+      const size = measure.call(this);
+      state.key = key;
+      state.size = {...size};
+      return size;
+    };
+    get_size.piezoavc_kept = true;
+    proto.get_size = get_size;
+  }
+}
+"""
+
 
 @cache
 def js_model(builder):
@@ -418,6 +472,7 @@ def render(figure: LiveFigure, **given):
 {_HELPERS}
 {_SET_TEXT}
 {_QUIET_STYLES}
+{_AXIS_SIZE}
 {_UPDATE_COLUMNS}
 {function.source}
 {gather}

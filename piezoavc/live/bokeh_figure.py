@@ -210,6 +210,75 @@ if (typeof Bokeh !== "undefined" && typeof Bokeh.require === "function") {
 }
 """
 
+# Two more of BokehJS 3.9's per-paint computations, kept while their inputs are unchanged:
+# a grid's tick lines (``GridView.grid_coords``: the ticker run again at every paint) and a
+# marker glyph's visible points (``MarkerView._mask_data``, the reference stars and crosses:
+# four Range1d models built and a spatial-index query at every paint). A grid's coordinates
+# are kept under its ranges' start, end, min and max, its bounds and cross bounds, its
+# ticker and the axes' bounds (its model's and its ticker's change events forget them); the
+# marker's points under its spatial index (rebuilt whenever its data change), the frame's
+# screen extent, the scales' ranges and the marker size. Callers only read what these
+# return. Installed once per page; without BokehJS (Node) it does nothing.
+_KEPT_GEOMETRY = """
+if (typeof Bokeh !== "undefined" && typeof Bokeh.require === "function") {
+  const same = (a, b) => a !== null && a.length === b.length
+    && a.every((v, i) => v === b[i] || (v !== v && b[i] !== b[i]));
+  const grid_module = Bokeh.require("models/grids/grid");
+  const grid = grid_module == null || grid_module.GridView == null ? null : grid_module.GridView.prototype;
+  if (grid != null && typeof grid.grid_coords === "function" && !grid.grid_coords.piezoavc_kept) {
+    const compute = grid.grid_coords;
+    const kept = new WeakMap();
+    const grid_coords = function (location, exclude_ends = true) {
+      const model = this.model;
+      let state = kept.get(this);
+      if (state === undefined) {
+        state = {entries: new Map(), watched: new Set()};
+        kept.set(this, state);
+      }
+      const ticker = model.get_ticker();
+      for (const watched of [model, ticker]) {
+        if (watched != null && !state.watched.has(watched)) {
+          state.watched.add(watched);
+          this.connect(watched.change, () => state.entries.clear());
+        }
+      }
+      const [range, cross] = this.ranges();
+      const key = [range.start, range.end, range.min, range.max, cross.start, cross.end, cross.min, cross.max,
+                   ...this.computed_bounds(), String(model.bounds), String(model.cross_bounds), ticker];
+      const name = location + ":" + exclude_ends;
+      const entry = state.entries.get(name);
+      if (entry !== undefined && same(entry.key, key)) return entry.coords;
+      const coords = compute.call(this, location, exclude_ends);
+      state.entries.set(name, {key, coords});
+      return coords;
+    };
+    grid_coords.piezoavc_kept = true;
+    grid.grid_coords = grid_coords;
+  }
+  const marker_module = Bokeh.require("models/glyphs/marker");
+  const marker = marker_module == null || marker_module.MarkerView == null ? null : marker_module.MarkerView.prototype;
+  if (marker != null && typeof marker._mask_data === "function" && !marker._mask_data.piezoavc_kept) {
+    const mask = marker._mask_data;
+    const kept = new WeakMap();
+    const _mask_data = function () {
+      const {x_target, y_target} = this.renderer.plot_view.frame;
+      const {xscale, yscale} = this.renderer;
+      const key = [this.index, x_target.start, x_target.end, y_target.start, y_target.end, xscale,
+                   xscale.source_range.start, xscale.source_range.end, xscale.target_range.start, xscale.target_range.end,
+                   yscale, yscale.source_range.start, yscale.source_range.end, yscale.target_range.start,
+                   yscale.target_range.end, this.max_size];
+      const entry = kept.get(this);
+      if (entry !== undefined && same(entry.key, key)) return entry.indices;
+      const indices = mask.call(this);
+      kept.set(this, {key, indices});
+      return indices;
+    };
+    _mask_data.piezoavc_kept = true;
+    marker._mask_data = _mask_data;
+  }
+}
+"""
+
 
 @cache
 def js_model(builder):
@@ -473,6 +542,7 @@ def render(figure: LiveFigure, **given):
 {_SET_TEXT}
 {_QUIET_STYLES}
 {_AXIS_SIZE}
+{_KEPT_GEOMETRY}
 {_UPDATE_COLUMNS}
 {function.source}
 {gather}

@@ -135,7 +135,9 @@ const update_marker = (source, x, y, color) => {
 # browser collect the page's style sheets again, and the next renderer's first CSS lookup
 # (``getComputedStyle``, for a ``--bk-*`` variable) recalculates the styles: that was a third
 # of a slider move's repaint. Writing a text equal to the sheet's is skipped, which changes
-# nothing the page shows; a changed text is written as before. Installed once per page (the
+# nothing the page shows; a changed text is written as before. The text last written is
+# kept on the sheet (BokehJS writes its element only here), as reading the element's
+# ``textContent`` back at every paint cost more than the comparison. Installed once per page (the
 # prototype is BokehJS's own, shared by its documents); without BokehJS (Node) it does nothing.
 _QUIET_STYLES = """
 if (typeof Bokeh !== "undefined" && typeof Bokeh.require === "function") {
@@ -144,10 +146,135 @@ if (typeof Bokeh !== "undefined" && typeof Bokeh.require === "function") {
   if (proto != null && typeof proto._update === "function" && !proto._update.piezoavc_unchanged_skipped) {
     const write = proto._update;
     const update = function (css) {
-      if (this.el == null || this.el.textContent !== css) write.call(this, css);
+      if (this.el != null && this.piezoavc_css === css) return;
+      write.call(this, css);
+      this.piezoavc_css = css;
     };
     update.piezoavc_unchanged_skipped = true;
     proto._update = update;
+  }
+}
+"""
+
+# BokehJS 3.9 checks at every repaint whether an axis still fits its side panel
+# (``PlotView._invalidate_layout_if_needed`` -> ``SideLayout.has_size_changed`` ->
+# ``AxisView.get_size``), and again within the paint when a data change has asked for the
+# data ranges to be updated: each check computes the ticks, formats every tick label,
+# looks up its CSS text properties and measures it. That was half of a slider move's
+# repaint, and a slider changes nothing it depends on. The size is kept here while what
+# it is computed from is unchanged: the axis's range and cross range (start, end), its
+# location, the panel's side, the axis model and its ticker and formatter (any change of
+# theirs forgets the size), and whether its label views have finished (a TeX label that
+# is typeset later changes the size). A pan, zoom, reset or any property change measures
+# as before. (Page CSS that changes the ``--bk-*`` text variables while the ranges stay is
+# seen at the next range change or resize, as the axes, on the overlay layer, are
+# repainted only then.) Installed once per page; without BokehJS (Node) it does nothing.
+_AXIS_SIZE = """
+if (typeof Bokeh !== "undefined" && typeof Bokeh.require === "function") {
+  const module = Bokeh.require("models/axes/axis");
+  const proto = module == null || module.AxisView == null ? null : module.AxisView.prototype;
+  if (proto != null && typeof proto.get_size === "function" && !proto.get_size.piezoavc_kept) {
+    const measure = proto.get_size;
+    const sizes = new WeakMap();
+    const finished = (view) => view == null || typeof view.has_finished !== "function" || view.has_finished();
+    const get_size = function () {
+      const model = this.model;
+      let state = sizes.get(this);
+      if (state === undefined) {
+        state = {key: null, size: null, watched: new Set()};
+        sizes.set(this, state);
+      }
+      for (const watched of [model, model.ticker, model.formatter]) {
+        if (watched != null && !state.watched.has(watched)) {
+          state.watched.add(watched);
+          this.connect(watched.change, () => { state.key = null; });
+        }
+      }
+      const [range, cross] = this.ranges;
+      let labels = finished(this._axis_label_view);
+      for (const view of this._major_label_views.values()) labels = labels && finished(view);
+      const key = [range.start, range.end, cross.start, cross.end, this.loc, this.panel.side, model.visible,
+                   model.fixed_location, model.ticker, model.formatter, labels];
+      const kept = state.key;
+      if (kept !== null && kept.length === key.length && kept.every((v, i) => v === key[i] || (v !== v && key[i] !== key[i]))) {
+        return {...state.size};
+      }
+      const size = measure.call(this);
+      state.key = key;
+      state.size = {...size};
+      return size;
+    };
+    get_size.piezoavc_kept = true;
+    proto.get_size = get_size;
+  }
+}
+"""
+
+# Two more of BokehJS 3.9's per-paint computations, kept while their inputs are unchanged:
+# a grid's tick lines (``GridView.grid_coords``: the ticker run again at every paint) and a
+# marker glyph's visible points (``MarkerView._mask_data``, the reference stars and crosses:
+# four Range1d models built and a spatial-index query at every paint). A grid's coordinates
+# are kept under its ranges' start, end, min and max, its bounds and cross bounds, its
+# ticker and the axes' bounds (its model's and its ticker's change events forget them); the
+# marker's points under its spatial index (rebuilt whenever its data change), the frame's
+# screen extent, the scales' ranges and the marker size. Callers only read what these
+# return. Installed once per page; without BokehJS (Node) it does nothing.
+_KEPT_GEOMETRY = """
+if (typeof Bokeh !== "undefined" && typeof Bokeh.require === "function") {
+  const same = (a, b) => a !== null && a.length === b.length
+    && a.every((v, i) => v === b[i] || (v !== v && b[i] !== b[i]));
+  const grid_module = Bokeh.require("models/grids/grid");
+  const grid = grid_module == null || grid_module.GridView == null ? null : grid_module.GridView.prototype;
+  if (grid != null && typeof grid.grid_coords === "function" && !grid.grid_coords.piezoavc_kept) {
+    const compute = grid.grid_coords;
+    const kept = new WeakMap();
+    const grid_coords = function (location, exclude_ends = true) {
+      const model = this.model;
+      let state = kept.get(this);
+      if (state === undefined) {
+        state = {entries: new Map(), watched: new Set()};
+        kept.set(this, state);
+      }
+      const ticker = model.get_ticker();
+      for (const watched of [model, ticker]) {
+        if (watched != null && !state.watched.has(watched)) {
+          state.watched.add(watched);
+          this.connect(watched.change, () => state.entries.clear());
+        }
+      }
+      const [range, cross] = this.ranges();
+      const key = [range.start, range.end, range.min, range.max, cross.start, cross.end, cross.min, cross.max,
+                   ...this.computed_bounds(), String(model.bounds), String(model.cross_bounds), ticker];
+      const name = location + ":" + exclude_ends;
+      const entry = state.entries.get(name);
+      if (entry !== undefined && same(entry.key, key)) return entry.coords;
+      const coords = compute.call(this, location, exclude_ends);
+      state.entries.set(name, {key, coords});
+      return coords;
+    };
+    grid_coords.piezoavc_kept = true;
+    grid.grid_coords = grid_coords;
+  }
+  const marker_module = Bokeh.require("models/glyphs/marker");
+  const marker = marker_module == null || marker_module.MarkerView == null ? null : marker_module.MarkerView.prototype;
+  if (marker != null && typeof marker._mask_data === "function" && !marker._mask_data.piezoavc_kept) {
+    const mask = marker._mask_data;
+    const kept = new WeakMap();
+    const _mask_data = function () {
+      const {x_target, y_target} = this.renderer.plot_view.frame;
+      const {xscale, yscale} = this.renderer;
+      const key = [this.index, x_target.start, x_target.end, y_target.start, y_target.end, xscale,
+                   xscale.source_range.start, xscale.source_range.end, xscale.target_range.start, xscale.target_range.end,
+                   yscale, yscale.source_range.start, yscale.source_range.end, yscale.target_range.start,
+                   yscale.target_range.end, this.max_size];
+      const entry = kept.get(this);
+      if (entry !== undefined && same(entry.key, key)) return entry.indices;
+      const indices = mask.call(this);
+      kept.set(this, {key, indices});
+      return indices;
+    };
+    _mask_data.piezoavc_kept = true;
+    marker._mask_data = _mask_data;
   }
 }
 """
@@ -414,6 +541,8 @@ def render(figure: LiveFigure, **given):
 {_HELPERS}
 {_SET_TEXT}
 {_QUIET_STYLES}
+{_AXIS_SIZE}
+{_KEPT_GEOMETRY}
 {_UPDATE_COLUMNS}
 {function.source}
 {gather}

@@ -135,9 +135,13 @@ $(DEPS_STAMP): requirements.txt $(VENV_FORCE)
 	  touch $@)
 
 # Editable install of the package, with the pinned setuptools (no build isolation).
-$(PKG_STAMP): $(DEPS_STAMP) pyproject.toml
+# JupyterLab's page configuration (pyproject's data-files, which a wheel installs but
+# setuptools' editable install leaves out) is copied into the venv's etc/jupyter.
+LAB_PAGE_CONFIG := jupyter-config/labconfig/page_config.d/piezoavc.json
+$(PKG_STAMP): $(DEPS_STAMP) pyproject.toml $(LAB_PAGE_CONFIG)
 	@$(call timed,editable install,\
 	  $(VPY) -m pip install -q --no-build-isolation --no-deps -e . && \
+	  install -D -m 644 $(LAB_PAGE_CONFIG) $(VENV)/etc/jupyter/labconfig/page_config.d/piezoavc.json && \
 	  $(VPY) -c 'import piezoavc; print("piezoavc imported from " + piezoavc.__file__)' && \
 	  touch $@)
 

@@ -28,6 +28,7 @@ exclude_patterns:
   - .ci
   - "*.egg-info"
   - piezoavc
+  - jupyter-config
 
 # A page that exists but is missing from _toc.yml is a warning, hence an error.
 only_build_toc_files: false

@@ -113,3 +113,26 @@ def test_moves_of_a_live_figure_show_their_canvas():
 def test_bad_shapes_are_refused(shape):
     with pytest.raises(ValueError, match="rgba"):
         _png(np.zeros(shape, dtype=np.uint8))
+
+
+def test_the_widget_shows_the_png_as_a_data_url():
+    pytest.importorskip("ipywidgets")
+    import base64
+
+    from piezoavc import live
+    from piezoavc.live.kernel import KernelFigure, _data_url
+
+    kernel = KernelFigure(live.active_figure())
+    image = kernel.widget().children[1]
+    assert image is kernel._image and image.format == "url"
+    value = bytes(image.value)
+    prefix = b"data:image/png;base64,"
+    assert value.startswith(prefix) and value.isascii()
+    data = base64.b64decode(value[len(prefix) :], validate=True)
+    # the URL's image decodes to the canvas, pixel for pixel
+    np.testing.assert_array_equal(_decoded(data), np.asarray(kernel.canvas.buffer_rgba())[:, :, :3])
+    first = kernel.declaration.parameters[0]
+    kernel.update(**{first.name: first.high})
+    assert bytes(image.value) != value and bytes(image.value) == _data_url(kernel.png())
+    with pytest.raises(ValueError, match="png"):
+        _data_url(b"GIF89a")

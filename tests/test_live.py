@@ -15,6 +15,7 @@ Browser-side behaviour (the glue, the sliders, the read-outs) is in ``tests_brow
 
 from __future__ import annotations
 
+import base64
 import json
 import re
 import shutil
@@ -358,7 +359,11 @@ def test_kernel_sliders_drive_the_image_without_an_echo():
     before = bytes(kernel._image.value)
     gain.set_state({"value": 30.0})  # what a message of the page does
     assert kernel.values["gain"] == 30.0
-    assert bytes(kernel._image.value) != before and bytes(kernel._image.value) == kernel.png()
+    # the image is the PNG of the new canvas, as a data: URL (the page decodes it itself)
+    prefix = b"data:image/png;base64,"
+    assert kernel._image.format == "url"
+    assert bytes(kernel._image.value) != before and bytes(kernel._image.value).startswith(prefix)
+    assert base64.b64decode(bytes(kernel._image.value)[len(prefix) :], validate=True) == kernel.png()
     assert sent == [], "the page already shows the value it sent: no echo_update"
     gain.value = 1e9  # set from Python: clamped and sent as an update
     assert gain.value == gain.max and sent[-1] == {"method": "update", "state": {"value": gain.max}, "buffer_paths": []}

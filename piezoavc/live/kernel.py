@@ -6,7 +6,9 @@ are rendered once into an Agg buffer, and a move only restores that buffer, draw
 live artists (curves, markers, shading) onto it (blitting) and encodes the pixels as a
 PNG (``_PngEncoder``: zlib at level 1, re-deflating only the bands of rows that the
 move changed, so about 1 ms of CPU instead of 3-4 ms for the whole image),
-shown by an ``ipywidgets.Image``. The text read-out and
+shown by an ``ipywidgets.Image`` as a ``data:`` URL (:func:`_data_url`: the PNG in
+base64, decoded by the page itself; a PNG in a binary buffer goes through a ``Blob`` and
+an object URL, which in Chromium are held and read back by the browser process). The text read-out and
 the limit badge are HTML widgets, not pixels. Sliders send values while dragging
 (``continuous_update``), so the figure follows the drag, and the kernel does not echo
 those values back (``_slider_class``): one message less per move.
@@ -14,6 +16,7 @@ those values back (``_slider_class``): one message less per move.
 
 from __future__ import annotations
 
+import base64
 import functools
 import math
 import struct
@@ -105,6 +108,24 @@ class _PngEncoder:
         )
         header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)  # 8 bits, RGB, no interlace
         return _PNG_SIGNATURE + _png_chunk(b"IHDR", header) + _png_chunk(b"IDAT", stream) + _png_chunk(b"IEND", b"")
+
+
+_DATA_URL_PREFIX = b"data:image/png;base64,"
+
+
+def _data_url(png: bytes) -> bytes:
+    """``png`` as a ``data:`` URL (ASCII bytes), the value of an ``ipywidgets.Image`` of format "url".
+
+    ipywidgets' front end shows an image of format "png" through ``URL.createObjectURL`` of a
+    ``Blob``: in Chromium both ask the browser process (which holds the blob's bytes) and the
+    ``<img>`` then loads them back from it, about 10-15 ms from the message to the new
+    ``src`` on a busy 2-core machine and 40 ms more to the loaded image. A ``data:`` URL is
+    set as the ``src`` at once and decoded in the page: the same PNG, the same pixels, a
+    third more bytes on the websocket (64 kB instead of 48 kB for chapter 4's figure).
+    """
+    if not png.startswith(_PNG_SIGNATURE):
+        raise ValueError("png must be the bytes of a PNG image (they start with the PNG signature)")
+    return _DATA_URL_PREFIX + base64.b64encode(png)
 
 
 def _png(rgba: np.ndarray) -> bytes:
@@ -291,7 +312,7 @@ class KernelFigure:
 
     def _refresh(self):
         if self._image is not None:
-            self._image.value = self.png()
+            self._image.value = _data_url(self.png())
             self._badge.value = self._status_html()
             self._readout.value = readout_text(self.declaration, **self.values)
 
@@ -302,7 +323,7 @@ class KernelFigure:
         if self._image is not None:
             return self._box
         figure = self.declaration
-        self._image = widgets.Image(format="png", layout=widgets.Layout(width=f"{self.figure.bbox.width:.0f}px"))
+        self._image = widgets.Image(format="url", layout=widgets.Layout(width=f"{self.figure.bbox.width:.0f}px"))
         self._badge = widgets.HTML()
         title = widgets.HTML(f"<b>{figure.title}</b>")
         self._readout = widgets.HTML()

@@ -139,13 +139,17 @@ $(DEPS_STAMP): requirements.txt $(VENV_FORCE)
 # .pth line importing it): rfc3987_syntax, which jsonschema imports for every process that
 # imports nbformat (kernels, pytest, the book build), builds its ~40 parsers when first
 # used rather than at import (1.5 s of CPU per process; the same answers).
+# And JupyterLab's page configuration (pyproject's data-files, which a wheel installs but
+# setuptools' editable install leaves out) is copied into the venv's etc/jupyter.
 LAZY_HOOK := _piezoavc_lazy_rfc3987_syntax
-$(PKG_STAMP): $(DEPS_STAMP) pyproject.toml scripts/lazy_rfc3987_syntax.py
+LAB_PAGE_CONFIG := jupyter-config/labconfig/page_config.d/piezoavc.json
+$(PKG_STAMP): $(DEPS_STAMP) pyproject.toml scripts/lazy_rfc3987_syntax.py $(LAB_PAGE_CONFIG)
 	@$(call timed,editable install,\
 	  $(VPY) -m pip install -q --no-build-isolation --no-deps -e . && \
 	  site=$$($(VPY) -c 'import sysconfig; print(sysconfig.get_path("purelib"))') && \
 	  cp scripts/lazy_rfc3987_syntax.py "$$site/$(LAZY_HOOK).py" && \
 	  echo 'import $(LAZY_HOOK)' > "$$site/$(LAZY_HOOK).pth" && \
+	  install -D -m 644 $(LAB_PAGE_CONFIG) $(VENV)/etc/jupyter/labconfig/page_config.d/piezoavc.json && \
 	  $(VPY) -c 'import piezoavc; print("piezoavc imported from " + piezoavc.__file__)' && \
 	  touch $@)
 

@@ -212,25 +212,27 @@ pdf: chromium
 # Lint, unit tests and nbval do not depend on one another: they run side by side (each is
 # mostly one process; the output of each is printed whole when it ends). nbval stores every
 # notebook it ran in the book's execution cache, and the book is built after it (executing
-# none); then the browser tests read the book, still beside the unit tests, all but the
-# timings (`-m 'not quiet'`). The timings (live figures' redraw, JupyterLab's slider
-# latency: printed, not asserted) are measured last, alone on the machine (`-m quiet`),
-# on pages loaded again for them.
+# none); then the browser tests read the book, still beside the unit tests. The timings
+# (live figures' redraw, JupyterLab's slider latency: printed, not asserted; the `quiet`
+# tests) are measured last in the same session, alone on the machine: the session waits
+# while the file $(UNIT_TESTS_RUNNING) exists (the unit tests' step makes it at its
+# start and removes it when it ends, passed or not), then times the redraws on the pages
+# its checks loaded (left open for them).
 # (Chromium, the venv and the JavaScript assets are independent: made side by side.)
+UNIT_TESTS_RUNNING := _build/.unit-tests-running
 test:
 	@$(MAKE) --no-print-directory -j3 --output-sync=target chromium venv assets
+	@rm -f $(UNIT_TESTS_RUNNING)
 	@$(call timed,lint + unit tests + (nbval then book build then browser tests) side by side,\
 	  $(MAKE) --no-print-directory -j$(TEST_JOBS) --output-sync=target WARMED=1 test-side-by-side)
-	@$(call timed,pytest tests_browser -m quiet (the timings, alone),\
-	  timeout 900 $(VPY) -m pytest tests_browser -m quiet)
 	@echo "[done] make test: all steps passed"
 
 # The book is built after nbval, from the executions nbval stored (it executes none).
 test-side-by-side: lint test-unit browser-checks-after-book
 
 browser-checks-after-book: book-after-nbval chromium
-	@$(call timed,pytest tests_browser -m not-quiet: all but the timings (beside the unit tests),\
-	  timeout 1800 $(VPY) -m pytest tests_browser -m "not quiet")
+	@$(call timed,pytest tests_browser: the checks beside the unit tests then the timings once they have ended,\
+	  PIEZOAVC_QUIET_WHILE=$(UNIT_TESTS_RUNNING) timeout 1800 $(VPY) -m pytest tests_browser)
 
 # (The book's MyST Markdown notebook pages, which nbval does not read, are executed into
 # the cache beside nbval.)
@@ -247,7 +249,9 @@ lint: venv
 # At a lower priority (nice): when they share the cores with nbval, nbval is the longer
 # chain (nbval, then the book build and the PDF), and the unit tests fill what it leaves.
 test-unit: venv
-	@$(call timed,pytest tests,nice -n 10 $(VPY) -m pytest tests)
+	@mkdir -p _build && touch $(UNIT_TESTS_RUNNING)
+	@$(call timed,pytest tests,nice -n 10 $(VPY) -m pytest tests; status=$$?; \
+	  rm -f $(UNIT_TESTS_RUNNING); (exit $$status))
 
 # nbval in lax mode: every cell must run without error; outputs are compared
 # only for cells marked `# NBVAL_CHECK_OUTPUT`. Every notebook of the book: the

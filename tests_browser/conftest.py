@@ -18,6 +18,7 @@ import functools
 import http.server
 import os
 import re
+import socket
 import threading
 import time
 from collections.abc import Callable
@@ -96,6 +97,12 @@ def server(book):
         def log_message(self, *args):
             pass
 
+        def end_headers(self):
+            # the build does not change during the session: Chromium's HTTP cache may keep
+            # every file (the pages' shared scripts are fetched once, not revalidated)
+            self.send_header("Cache-Control", "max-age=3600")
+            super().end_headers()
+
     handler = functools.partial(Quiet, directory=str(book))
     httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
     thread = threading.Thread(target=httpd.serve_forever, daemon=True)
@@ -109,16 +116,34 @@ def server(book):
 
 @pytest.fixture(scope="session")
 def browser():
+    """Debian's Chromium, under which no request leaves the machine (:func:`browsing.offline_args`)."""
     if not (os.path.isfile(CHROMIUM) and os.access(CHROMIUM, os.X_OK)):
         missing(f"Chromium not found at {CHROMIUM} (Debian: apt-get install chromium)")
+    from browsing import offline_args
     from playwright.sync_api import sync_playwright
 
-    with sync_playwright() as playwright:
-        chromium = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS, headless=True)
+    # a local port bound, never listened on, for the whole session: the proxy that every
+    # request to another host is sent to, refused at once
+    closed = socket.socket()
+    closed.bind(("127.0.0.1", 0))
+    with closed, sync_playwright() as playwright:
+        args = CHROMIUM_ARGS + offline_args(closed.getsockname()[1])
+        chromium = playwright.chromium.launch(executable_path=CHROMIUM, args=args, headless=True)
         try:
             yield chromium
         finally:
             chromium.close()
+
+
+@pytest.fixture(scope="session")
+def book_context(browser):
+    """The browser context in which the book's pages are opened, one page each: one HTTP
+    cache for the whole session (no service worker: the book has none)."""
+    context = browser.new_context(viewport={"width": 1280, "height": 900}, service_workers="block")
+    try:
+        yield context
+    finally:
+        context.close()
 
 
 def url_of(page: str, scheme: str, server: str) -> str:
@@ -129,9 +154,16 @@ def url_of(page: str, scheme: str, server: str) -> str:
 #: The order in which the checks run on a loaded page: the page's own checks first (they
 #: look at the page as loaded), then each live figure's (they move its sliders).
 ORDER = ("layout", "render", "sliders", "redraw")
+#: The checks that time something (the ``quiet`` tests): run on the same load, but only
+#: when every other check of the session has been made and the machine is otherwise idle
+#: (:func:`quiet_gate`); the page stays open until then.
+DEFERRED = ("redraw",)
 #: check name -> (function, per_figure). A page check is ``function(visit)``, a figure
 #: check ``function(visit, kind)``; they raise (assert) like a test.
 CHECKS: dict[str, tuple[Callable, bool]] = {}
+#: A file that exists while the unit tests run beside the page checks (`make test`): the
+#: timings wait until it is gone (unset: they do not wait).
+QUIET_WHILE = os.environ.get("PIEZOAVC_QUIET_WHILE", "")
 
 
 def page_check(name: str, *, per_figure: bool = False):
@@ -171,28 +203,52 @@ def pytest_configure(config):
     config.addinivalue_line("markers", "visit(check): the test reports check `check` of a shared page load")
     config.addinivalue_line(
         "markers",
-        "quiet: a timing measured in the browser (printed, not asserted), to be run when the machine "
-        "is otherwise idle: `make test` runs `-m 'not quiet'` beside the unit tests, then `-m quiet` alone",
+        "quiet: a timing measured in the browser (printed, not asserted), made when the machine is "
+        "otherwise idle: run after every other test of the session, and under `make test` once the unit "
+        "tests beside them have ended (PIEZOAVC_QUIET_WHILE)",
     )
+
+
+def _lab_module(items):
+    lab = [item for item in items if item.nodeid.startswith("tests_browser/test_jupyterlab.py")]
+    return lab[0].module if lab else None
+
+
+#: The JupyterLab test's module if it is selected and its server is to be started (by
+#: :func:`lab_start_due`), else None.
+LAB: dict[str, Any] = {}
 
 
 @pytest.hookimpl(trylast=True)
 def pytest_collection_modifyitems(config, items):
     # The pages without a live figure are visited first (the API reference, the back
     # matter): meanwhile a thread of test_live_figures builds the figures' declarations
-    # and models that the first chapter's checks need. The JupyterLab test runs last, its
-    # server started now: its start overlaps the pages.
+    # and models that the first chapter's checks need. The timings (quiet) come after
+    # every other test, the JupyterLab test last; its server is started as soon as the
+    # unit tests beside this session have ended (or now, if nothing runs beside it), so
+    # that its start overlaps the page checks.
     with_figures = {page for page, _ in live_figures()}
 
     def page_of(item):
         params = getattr(getattr(item, "callspec", None), "params", {})
         return params.get("page_path")
 
-    items.sort(key=lambda item: page_of(item) in with_figures)
-    lab = [item for item in items if item.nodeid.startswith("tests_browser/test_jupyterlab.py")]
-    if lab and not config.option.collectonly and (BOOK / "index.html").is_file() and os.path.isfile(CHROMIUM):
-        items[:] = [item for item in items if item not in lab] + lab
-        lab[0].module.start()
+    lab = _lab_module(items)
+    items.sort(
+        key=lambda item: (
+            item.get_closest_marker("quiet") is not None,
+            lab is not None and item.module is lab,
+            page_of(item) in with_figures,
+        )
+    )
+    if (
+        lab is not None
+        and not config.option.collectonly
+        and (BOOK / "index.html").is_file()
+        and os.path.isfile(CHROMIUM)
+    ):
+        LAB["module"] = lab
+        lab_start_due()
     for item in items:
         marker = item.get_closest_marker("visit")
         if marker is None:
@@ -201,18 +257,57 @@ def pytest_collection_modifyitems(config, items):
         WANTED.add((marker.args[0], params["page_path"], params.get("scheme", "http"), params.get("kind")))
 
 
+def _others_done() -> bool:
+    return not (QUIET_WHILE and os.path.exists(QUIET_WHILE))
+
+
+def lab_start_due() -> None:
+    """Start JupyterLab's server (once) if its test is selected and nothing runs beside
+    this session any more."""
+    if "module" in LAB and "started" not in LAB and _others_done():
+        LAB["started"] = time.perf_counter()
+        LAB["module"].start()
+
+
+def quiet_gate() -> None:
+    """Wait until the unit tests beside this session have ended (``PIEZOAVC_QUIET_WHILE``)
+    and JupyterLab's server, if started, is up: what is timed next runs alone."""
+    if LAB.get("gate_passed"):
+        return
+    start = time.perf_counter()
+    while not _others_done():
+        time.sleep(0.2)
+    lab_start_due()
+    if "started" in LAB:
+        try:
+            LAB["module"].wait_until_up()
+        except pytest.fail.Exception:
+            pass  # reported by the JupyterLab test itself
+    LAB["gate_passed"] = True
+    STEP_TIMES.append((time.perf_counter() - start, "(all)", "-", "wait for the machine"))
+
+
 class Visits:
     """Loads each (page, scheme) once, runs every wanted check on it, keeps the outcomes."""
 
-    def __init__(self, browser, server: str, book: Path):
-        self.browser, self.server, self.book = browser, server, book
+    def __init__(self, context, server: str, book: Path):
+        self.context, self.server, self.book = context, server, book
         self.outcomes: dict[tuple[str, str], dict[tuple[str, str | None], Any]] = {}
+        #: pages left open for their deferred checks
+        self.kept: dict[tuple[str, str], tuple[Visit, list]] = {}
 
     def result(self, check: str, page_path: str, scheme: str, kind: str | None = None):
         """The outcome of ``check`` on the page (its return value), or its exception raised."""
         key = (page_path, scheme)
         if key not in self.outcomes:
             self.outcomes[key] = self._visit(page_path, scheme)
+        if check in DEFERRED and key in self.kept:
+            quiet_gate()
+            visit, deferred = self.kept.pop(key)
+            try:
+                self._run(visit, deferred, self.outcomes[key])
+            finally:
+                visit.page.close()
         outcome = self.outcomes[key].get((check, kind), KeyError)
         if outcome is KeyError:
             pytest.fail(f"check {check!r} ({kind}) was not run on {page_path} over {scheme}", pytrace=False)
@@ -220,9 +315,22 @@ class Visits:
             raise outcome
         return outcome
 
+    def _run(self, visit: Visit, checks: list, outcomes: dict) -> None:
+        for name, kind in checks:
+            function, per_figure = CHECKS[name]
+            start = time.perf_counter()
+            try:
+                outcomes[(name, kind)] = function(visit, kind) if per_figure else function(visit)
+            except (Exception, pytest.fail.Exception, pytest.skip.Exception) as error:
+                outcomes[(name, kind)] = error
+            STEP_TIMES.append(
+                (time.perf_counter() - start, visit.page_path, visit.scheme, name + (f" {kind}" if kind else ""))
+            )
+
     def _visit(self, page_path: str, scheme: str) -> dict:
         from browsing import open_page
 
+        lab_start_due()
         source = (self.book / page_path).read_text(encoding="utf-8")
         visit = Visit(page_path, scheme, self.server, source, len(LIVE_MARKER.findall(source)))
         kinds = list(dict.fromkeys(LIVE_MARKER.findall(source)))
@@ -238,31 +346,33 @@ class Visits:
         outcomes: dict[tuple[str, str | None], Any] = {}
         if not wanted:
             return outcomes
+        now = [check for check in wanted if check[0] not in DEFERRED]
+        deferred = [check for check in wanted if check[0] in DEFERRED]
+        if not now:
+            quiet_gate()  # (a session of timings alone: nothing to wait for but the machine)
         start = time.perf_counter()
         try:
             visit.page, visit.log = open_page(
-                self.browser, url_of(page_path, scheme, self.server), visit.allowed, n_live=visit.n_live
+                self.context, url_of(page_path, scheme, self.server), visit.allowed, n_live=visit.n_live
             )
         except Exception as error:  # every check of the page fails with the load's error
             return dict.fromkeys(wanted, error)
         STEP_TIMES.append((time.perf_counter() - start, page_path, scheme, "load"))
+        keep = False
         try:
-            for name, kind in wanted:
-                function, per_figure = CHECKS[name]
-                start = time.perf_counter()
-                try:
-                    outcomes[(name, kind)] = function(visit, kind) if per_figure else function(visit)
-                except (Exception, pytest.fail.Exception, pytest.skip.Exception) as error:
-                    outcomes[(name, kind)] = error
-                STEP_TIMES.append((time.perf_counter() - start, page_path, scheme, name + (f" {kind}" if kind else "")))
+            self._run(visit, now, outcomes)
+            if deferred:
+                self.kept[(page_path, scheme)] = (visit, deferred)
+                keep = True
         finally:
-            visit.page.context.close()
+            if not keep:
+                visit.page.close()
         return outcomes
 
 
 @pytest.fixture(scope="session")
-def visits(browser, server, book) -> Visits:
-    return Visits(browser, server, book)
+def visits(book_context, server, book) -> Visits:
+    return Visits(book_context, server, book)
 
 
 def pytest_sessionfinish(session):

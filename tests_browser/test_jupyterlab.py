@@ -61,8 +61,8 @@ def _free_port() -> int:
 
 
 #: The JupyterLab server of the session: started by :func:`start` as soon as the test is
-#: collected (``conftest.pytest_collection_modifyitems``, which also runs this test last),
-#: so that its 20 s start overlaps with the page checks.
+#: collected and nothing runs beside the session any more (``conftest.lab_start_due``;
+#: the test runs last), so that its 20 s start overlaps with the page checks.
 SERVER: dict = {}
 
 
@@ -106,20 +106,24 @@ def stop() -> None:
     SERVER.clear()
 
 
+def wait_until_up(timeout: float = 90) -> None:
+    """Wait until the server started by :func:`start` accepts connections."""
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        if SERVER["process"].poll() is not None:
+            pytest.fail(f"JupyterLab exited with status {SERVER['process'].returncode}")
+        with socket.socket() as s:
+            if s.connect_ex(("127.0.0.1", SERVER["port"])) == 0:
+                return
+        time.sleep(0.5)
+    pytest.fail(f"JupyterLab did not start within {timeout:g} s")
+
+
 @pytest.fixture(scope="module")
 def lab():
     start()
     try:
-        deadline = time.time() + 90
-        while time.time() < deadline:
-            if SERVER["process"].poll() is not None:
-                pytest.fail(f"JupyterLab exited with status {SERVER['process'].returncode}")
-            with socket.socket() as s:
-                if s.connect_ex(("127.0.0.1", SERVER["port"])) == 0:
-                    break
-            time.sleep(0.5)
-        else:
-            pytest.fail("JupyterLab did not start within 90 s")
+        wait_until_up()
         yield f"http://127.0.0.1:{SERVER['port']}/lab/tree/live.ipynb?token={SERVER['token']}"
     finally:
         stop()

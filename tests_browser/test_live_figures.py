@@ -286,8 +286,8 @@ def check_sliders(visit, kind):
             assert message in status["text"], (values, message, status)
             assert status["shaded"] or status["bands"], f"{message} but nothing shaded"
     assert tag["piezoavc_live"] == kind
-    assert not log.blocked and not log.failed, (log.blocked, log.failed)
-    assert not log.page_errors and not log.console_errors, (log.page_errors, log.console_errors)
+    problems = log.problems()
+    assert not problems, "; ".join(problems)
 
 
 @pytest.mark.visit("sliders")

@@ -2,8 +2,10 @@
 
 (a) equations render: each Sphinx math element holds MathJax output, and no raw ``$$``
     (nor ``\\(``/``\\[``) is left in the text a reader sees;
-(b) nothing is requested outside localhost / the build folder (every other request is
-    aborted and listed), no request fails, and the console shows no error;
+(b) nothing is requested outside localhost / the build folder (every request is listed;
+    Chromium runs with every other host unreachable, :func:`browsing.offline_args`, and
+    ``test_a_request_leaving_the_machine_fails_the_check`` shows such a request both
+    failing and reported), no request fails, and the console shows no error;
 (d) a full-page screenshot of each page (over http; JPEG: a PNG of the 100 000-pixel API
     pages took 20 s each to encode) goes to ``_build/screenshots/``;
 (e) at 1280x900, 768x1024 and 390x844 (the loaded page resized, not reloaded) no display
@@ -59,10 +61,8 @@ def check_render(visit):
     for raw in ("$$", "\\[", "\\("):
         assert raw not in text, f"raw {raw!r} in the rendered text: ...{_around(text, raw)}..."
     # (b) offline, clean console
-    assert not log.blocked, f"requests leaving localhost: {log.blocked}"
-    assert not log.failed, f"failed requests: {log.failed}"
-    assert not log.page_errors, f"uncaught errors: {log.page_errors}"
-    assert not log.console_errors, f"console errors: {log.console_errors}"
+    problems = log.problems()
+    assert not problems, "; ".join(problems)
     if 'class="math' in source:
         assert any("/_static/mathjax/" in url for url in log.requests)
     if visit.n_live:
@@ -163,3 +163,71 @@ def test_one_bokehjs_in_the_build(book):
     import bokeh
 
     assert copies == sorted([f"bokeh-{bokeh.__version__}.min.js", f"bokeh-widgets-{bokeh.__version__}.min.js"])
+
+
+# A page that asks for things outside the machine: by a host name, by a numeric address,
+# from a script (fetch), and (over file://) the localhost server, which a page of the
+# build folder must not need either.
+OUTSIDE_PAGE = """<!doctype html><html><head><title>outside</title></head><body>
+<p>A page with requests that leave the machine.</p>
+<img src="http://example.com/piezoavc-test.png">
+<img src="http://192.0.2.7/piezoavc-test.png">
+<script src="https://cdn.jsdelivr.net/npm/piezoavc-test.js"></script>
+<script>fetch("https://example.org/piezoavc-test.json").catch(() => {});</script>
+{local}
+</body></html>"""
+OUTSIDE = (
+    "http://example.com/piezoavc-test.png",
+    "http://192.0.2.7/piezoavc-test.png",
+    "https://cdn.jsdelivr.net/npm/piezoavc-test.js",
+    "https://example.org/piezoavc-test.json",
+)
+
+
+@pytest.mark.parametrize("scheme", SCHEMES)
+def test_a_request_leaving_the_machine_fails_the_check(book_context, server, tmp_path, scheme):
+    """The offline check (b) on a tiny page of its own: each outside request is listed
+    and fails (Chromium cannot reach another host), and the render check fails with it."""
+    from browsing import open_page
+    from conftest import Visit
+
+    local = f'<img src="{server}/_static/piezoavc-missing.png">' if scheme == "file" else ""
+    (tmp_path / "outside.html").write_text(OUTSIDE_PAGE.replace("{local}", local), encoding="utf-8")
+    if scheme == "file":
+        url, allowed = (tmp_path / "outside.html").as_uri(), "file://"
+    else:
+        import functools
+        import http.server
+        import threading
+
+        class Quiet(http.server.SimpleHTTPRequestHandler):
+            def log_message(self, *args):
+                pass
+
+        handler = functools.partial(Quiet, directory=str(tmp_path))
+        httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+        threading.Thread(target=httpd.serve_forever, daemon=True).start()
+        origin = f"http://127.0.0.1:{httpd.server_address[1]}"
+        url, allowed = f"{origin}/outside.html", origin + "/"
+    try:
+        page, log = open_page(book_context, url, allowed)
+        try:
+            page.wait_for_function("() => performance.getEntriesByType('resource').length >= 4", timeout=10_000)
+            page.wait_for_timeout(200)  # the last failure event
+            visit = Visit("outside.html", scheme, server, OUTSIDE_PAGE, 0, page, log)
+            with pytest.raises(AssertionError, match="requests leaving localhost") as raised:
+                check_render(visit)
+        finally:
+            page.close()
+    finally:
+        if scheme == "http":
+            httpd.shutdown()
+            httpd.server_close()
+    expected = set(OUTSIDE) | ({f"{server}/_static/piezoavc-missing.png"} if scheme == "file" else set())
+    assert set(log.outside) == expected, log.outside
+    # every request to another host failed in Chromium, none reached the network
+    failed = {entry.split(": ")[0]: entry for entry in log.failed}
+    for outside_url in OUTSIDE:
+        assert outside_url in failed, (outside_url, log.failed)
+        assert "net::ERR_" in failed[outside_url], failed[outside_url]
+    assert all(outside_url in str(raised.value) for outside_url in OUTSIDE), raised.value

@@ -7,7 +7,7 @@
 #                 (notebooks executed unless their cached outputs are current, warnings are errors)
 #   make test   - lint, unit tests and notebook tests (nbval) side by side (two cores), the
 #                 book built from nbval's executions, the browser tests beside the unit tests,
-#                 then the browser timings alone
+#                 then (same session) the browser timings alone
 #
 # Everything else below is an internal step of those.
 
@@ -250,7 +250,7 @@ lint: venv
 # chain (nbval, then the book build and the PDF), and the unit tests fill what it leaves.
 test-unit: venv
 	@mkdir -p _build && touch $(UNIT_TESTS_RUNNING)
-	@$(call timed,pytest tests,nice -n 10 $(VPY) -m pytest tests; status=$$?; \
+	@$(call timed,pytest tests,status=0; nice -n 10 $(VPY) -m pytest tests || status=$$?; \
 	  rm -f $(UNIT_TESTS_RUNNING); (exit $$status))
 
 # nbval in lax mode: every cell must run without error; outputs are compared

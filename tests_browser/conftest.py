@@ -304,6 +304,9 @@ class Visits:
         if check in DEFERRED and key in self.kept:
             quiet_gate()
             visit, deferred = self.kept.pop(key)
+            # a page left open behind newer ones is a background tab: Chromium runs no
+            # animation frame there (the redraw timing waits for frames)
+            visit.page.bring_to_front()
             try:
                 self._run(visit, deferred, self.outcomes[key])
             finally:

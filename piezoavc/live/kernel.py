@@ -6,7 +6,7 @@ are rendered once into an Agg buffer, and a move only restores that buffer, draw
 live artists (curves, markers, shading) onto it (blitting) and encodes the pixels as a
 PNG (``_PngEncoder``: zlib at level 1, re-deflating only the bands of rows that the
 move changed, so about 1 ms of CPU instead of 3-4 ms for the whole image),
-shown by an ``ipywidgets.Image`` as a ``data:`` URL (:func:`_data_url`: the PNG in
+shown by an ``ipywidgets.Image`` as a ``data:`` URL (``_data_url``: the PNG in
 base64, decoded by the page itself; a PNG in a binary buffer goes through a ``Blob`` and
 an object URL, which in Chromium are held and read back by the browser process). The text read-out and
 the limit badge are HTML widgets, not pixels. Sliders send values while dragging

@@ -63,6 +63,18 @@ body { font-size: 10pt; line-height: 1.38; }
 """
 
 
+#: The attribute of each live figure's element (piezoavc.live.embed.MARKER).
+LIVE_MARKER = "data-piezoavc-live"
+# True once BokehJS has built and painted ``n`` live figures (their roots are named
+# "<kind>-figure"), or at once without any.
+BOKEH_PAINTED = """(n) => {
+  if (n === 0) return true;
+  if (!window.Bokeh || !Bokeh.index) return false;
+  const roots = Bokeh.index.roots.filter(v => (v.model.name || "").endsWith("-figure"));
+  return roots.length === n && roots.every(v => v.has_finished());
+}"""
+
+
 def toc_pages(toc_file: Path) -> list[str]:
     """Document names in reading order (root first)."""
     toc = yaml.safe_load(toc_file.read_text())
@@ -125,9 +137,11 @@ def print_pdf(page: Path, pdf: Path) -> None:
         )
         tab = browser.new_page(viewport={"width": 794, "height": 1123})
         tab.goto(page.as_uri(), wait_until="load", timeout=300_000)
-        # MathJax 3 typesets after load; wait for it, then for Bokeh's canvases.
+        # MathJax 3 typesets after load; wait for it, then until BokehJS has built and painted
+        # every live figure of the page (one document root per figure marker).
         tab.evaluate("async () => { if (window.MathJax && MathJax.startup) await MathJax.startup.promise; }")
-        tab.wait_for_timeout(2000)
+        figures = page.read_text(encoding="utf-8").count(f"{LIVE_MARKER}=")
+        tab.wait_for_function(BOKEH_PAINTED, arg=figures, timeout=120_000)
         tab.emulate_media(media="print")
         tab.pdf(
             path=str(pdf),

@@ -23,6 +23,8 @@ from pathlib import Path
 import yaml
 from bs4 import BeautifulSoup
 
+from piezoavc.live.embed import MARKER, PAINTED
+
 ROOT = Path(__file__).resolve().parent.parent
 PRINT_CSS = """
 @page { size: A4; margin: 12mm 12mm 14mm 12mm; }
@@ -61,18 +63,6 @@ body { font-size: 10pt; line-height: 1.38; }
   font-size: 7.5pt !important; line-height: 1.3; padding: 0.35em 0.6em !important; margin: 0.3em 0 !important; }
 .pdf-chapter div.cell, .pdf-chapter div.cell_output, .pdf-chapter div.cell_input { margin: 0.3em 0 !important; }
 """
-
-
-#: The attribute of each live figure's element (piezoavc.live.embed.MARKER).
-LIVE_MARKER = "data-piezoavc-live"
-# True once BokehJS has built and painted ``n`` live figures (their roots are named
-# "<kind>-figure"), or at once without any.
-BOKEH_PAINTED = """(n) => {
-  if (n === 0) return true;
-  if (!window.Bokeh || !Bokeh.index) return false;
-  const roots = Bokeh.index.roots.filter(v => (v.model.name || "").endsWith("-figure"));
-  return roots.length === n && roots.every(v => v.has_finished());
-}"""
 
 
 def toc_pages(toc_file: Path) -> list[str]:
@@ -140,8 +130,8 @@ def print_pdf(page: Path, pdf: Path) -> None:
         # MathJax 3 typesets after load; wait for it, then until BokehJS has built and painted
         # every live figure of the page (one document root per figure marker).
         tab.evaluate("async () => { if (window.MathJax && MathJax.startup) await MathJax.startup.promise; }")
-        figures = page.read_text(encoding="utf-8").count(f"{LIVE_MARKER}=")
-        tab.wait_for_function(BOKEH_PAINTED, arg=figures, timeout=120_000)
+        figures = page.read_text(encoding="utf-8").count(f"{MARKER}=")
+        tab.wait_for_function(PAINTED, arg=figures, timeout=120_000)
         tab.emulate_media(media="print")
         tab.pdf(
             path=str(pdf),

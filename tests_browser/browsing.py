@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from piezoavc.live.embed import PAINTED
+
 #: Schemes that never leave the machine (blob:/data: are made by the page itself).
 LOCAL_SCHEMES = ("data:", "blob:", "about:")
 
@@ -39,12 +41,7 @@ MATHJAX_DONE = """async () => {
 }"""
 
 # True once every live figure of the page has been built and painted by BokehJS.
-BOKEH_DONE = """(n) => {
-  if (n === 0) return true;
-  if (!window.Bokeh || !Bokeh.index) return false;
-  const roots = Bokeh.index.roots.filter(v => (v.model.name || "").endsWith("-figure"));
-  return roots.length === n && roots.every(v => v.has_finished());
-}"""
+BOKEH_DONE = PAINTED
 
 
 @dataclass

@@ -27,6 +27,7 @@ from pathlib import Path
 __all__ = [
     "BOOK_BUILD_ENV",
     "MARKER",
+    "PAINTED",
     "STATIC_DIR",
     "bokehjs_files",
     "explore",
@@ -42,6 +43,15 @@ BOOK_BUILD_ENV = "PIEZOAVC_LIVE_BOOK_BUILD"
 STATIC_DIR = "bokeh"
 #: Marker attribute of a live figure's wrapper; the extension looks for it in a page.
 MARKER = "data-piezoavc-live"
+#: A JavaScript function of ``n``, true once BokehJS has built and painted the ``n`` live
+#: figures of a page (their roots are named ``<kind>-figure``), at once when ``n`` is 0: what
+#: the PDF build and the browser tests wait for.
+PAINTED = """(n) => {
+  if (n === 0) return true;
+  if (!window.Bokeh || !Bokeh.index) return false;
+  const roots = Bokeh.index.roots.filter(v => (v.model.name || "").endsWith("-figure"));
+  return roots.length === n && roots.every(v => v.has_finished());
+}"""
 
 
 def bokehjs_files() -> dict[str, Path]:

@@ -13,6 +13,7 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
+from scripts_import import import_scripts
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -20,12 +21,7 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.fixture(scope="module")
 def overlap():
     pytest.importorskip("sphinx")
-    sys.path.insert(0, str(ROOT / "scripts"))
-    try:
-        import build_book
-        import sphinx_overlap
-    finally:
-        sys.path.pop(0)
+    sphinx_overlap, build_book = import_scripts("sphinx_overlap", "build_book")
     return SimpleNamespace(ext=sphinx_overlap, driver=build_book)
 
 

@@ -3,12 +3,12 @@ shared navigation (the built book itself is compared by `make book`'s checks).""
 
 from __future__ import annotations
 
-import sys
 from importlib.metadata import version
 from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
+from scripts_import import import_scripts
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -16,12 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.fixture(scope="module")
 def scripts():
     pytest.importorskip("sphinx")
-    sys.path.insert(0, str(ROOT / "scripts"))
-    try:
-        import jupyter_book_build
-        import sphinx_speed
-    finally:
-        sys.path.pop(0)
+    sphinx_speed, jupyter_book_build = import_scripts("sphinx_speed", "jupyter_book_build")
     return SimpleNamespace(speed=sphinx_speed, build=jupyter_book_build)
 
 

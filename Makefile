@@ -186,7 +186,9 @@ chromium:
 # cache _build/.jupyter_cache is kept (scripts/sphinx_execution_key.py empties it when
 # piezoavc, requirements.txt or the Python change).
 # The notebooks that are not in the cache are executed BOOK_JOBS at a time
-# (scripts/execute_book.py: as myst-nb executes them, into its cache) while the build reads
+# (scripts/execute_book.py: as myst-nb executes them, into its cache; their kernels forked
+# from one that has imported their libraries, scripts/kernel_fork.py, unless
+# BOOK_FORK_KERNELS=0) while the build reads
 # the pages that need no execution, and each notebook page once it is stored
 # (scripts/build_book.py, scripts/sphinx_overlap.py): the build executes none. (With
 # BOOK_SPHINX_JOBS > 1 or BOOK_OVERLAP=0: the execution first, then the build.)

@@ -8,6 +8,9 @@ the other: one core works, the other waits. This script does that execution befo
 ``_config.yml``, in a kernel whose environment says "book build" as
 :mod:`piezoavc.live.sphinx` does), and stores each executed notebook in the cache as
 myst-nb does. The build then finds every notebook in the cache and executes none.
+The kernels are forked from one process that has imported their libraries
+(``scripts/kernel_fork.py``: the same kernels, without each one's three seconds of
+imports); ``BOOK_FORK_KERNELS=0`` starts each one from scratch.
 
 First the cache is checked against piezoavc's sources, the lock and the Python
 (``scripts/sphinx_execution_key.py``, the same function the build runs), so that a stale
@@ -36,6 +39,7 @@ Usage: ``python scripts/execute_book.py [--jobs N] [--progress FILE] [notebook .
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import sys
 import time
@@ -45,6 +49,8 @@ from types import SimpleNamespace
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
+
+import kernel_fork  # noqa: E402  (scripts/, on the path just above)
 
 
 def _config() -> dict:
@@ -180,7 +186,14 @@ def _main(args: argparse.Namespace, event) -> int:
     start = time.perf_counter()
     # Longest first (by size, a rough proxy): the last notebook to finish is a short one.
     todo.sort(key=lambda p: p.stat().st_size, reverse=True)
-    with ProcessPoolExecutor(max_workers=min(args.jobs, len(todo))) as pool:
+    # The kernels forked from one process that has imported their libraries
+    # (scripts/kernel_fork.py), unless BOOK_FORK_KERNELS=0; in the environment the
+    # workers give them (the fork server's must be the same).
+    from piezoavc.live.embed import BOOK_BUILD_ENV
+
+    os.environ[BOOK_BUILD_ENV] = "1"
+    kernels = contextlib.nullcontext() if os.environ.get("BOOK_FORK_KERNELS") == "0" else kernel_fork.fork_server()
+    with kernels, ProcessPoolExecutor(max_workers=min(args.jobs, len(todo))) as pool:
         futures = [pool.submit(_execute, str(p), timeout, allow_errors) for p in todo]
         for future in as_completed(futures):
             path, notebook, seconds, error = future.result()

@@ -22,6 +22,8 @@ CELLS = [
     "print('gone')\nclear_output(wait=True)\nprint('kept')",
     "",
     "[n * n for n in range(4)]",
+    # IPython's history (store_history=True, as nbclient executes): the last result
+    "print(_[-1], len(Out))",
 ]
 
 
@@ -115,12 +117,14 @@ def test_nbval_stores_what_the_book_execution_stores(nbval_run):
     assert _outputs(stored) == _outputs(reference)
     assert stored.metadata["language_info"] == reference.metadata["language_info"]
     # hand values: the book's environment, one updated display, the output after clear_output
-    first, display, cleared, empty, result_cell = _outputs(stored)
+    first, display, cleared, empty, result_cell, history = _outputs(stored)
     assert first[1][-1]["data"]["text/plain"] == "'1'"
     assert [o["data"]["text/html"] for o in display[1]] == ["<b>updated</b>"]
     assert [o.get("text") for o in cleared[1]] == ["kept\n"]
     assert empty == (None, [])
     assert result_cell[0] == 4 and result_cell[1][0]["data"]["text/plain"] == "[0, 1, 4, 9]"
+    # the results are kept: the cell's value in `_`, and the two results in `Out`
+    assert [o.get("text") for o in history[1]] == ["9 2\n"]
 
 
 def test_a_failing_notebook_is_not_stored(nbval_run):

@@ -140,16 +140,20 @@ $(DEPS_STAMP): requirements.txt $(VENV_FORCE)
 # imports nbformat (kernels, pytest, the book build), builds its ~40 parsers when first
 # used rather than at import (1.5 s of CPU per process; the same answers).
 # And JupyterLab's page configuration (pyproject's data-files, which a wheel installs but
-# setuptools' editable install leaves out) is copied into the venv's etc/jupyter.
+# setuptools' editable install leaves out) is copied into the venv's etc/jupyter, and so is
+# the Jupyter server's configuration that enables piezoavc_jupyter (TCP_NODELAY on kernel
+# websockets; see jupyter-config/README.md).
 LAZY_HOOK := _piezoavc_lazy_rfc3987_syntax
 LAB_PAGE_CONFIG := jupyter-config/labconfig/page_config.d/piezoavc.json
-$(PKG_STAMP): $(DEPS_STAMP) pyproject.toml scripts/lazy_rfc3987_syntax.py $(LAB_PAGE_CONFIG)
+SERVER_CONFIG := jupyter-config/jupyter_server_config.d/piezoavc.json
+$(PKG_STAMP): $(DEPS_STAMP) pyproject.toml scripts/lazy_rfc3987_syntax.py $(LAB_PAGE_CONFIG) $(SERVER_CONFIG) piezoavc_jupyter/__init__.py
 	@$(call timed,editable install,\
 	  $(VPY) -m pip install -q --no-build-isolation --no-deps -e . && \
 	  site=$$($(VPY) -c 'import sysconfig; print(sysconfig.get_path("purelib"))') && \
 	  cp scripts/lazy_rfc3987_syntax.py "$$site/$(LAZY_HOOK).py" && \
 	  echo 'import $(LAZY_HOOK)' > "$$site/$(LAZY_HOOK).pth" && \
 	  install -D -m 644 $(LAB_PAGE_CONFIG) $(VENV)/etc/jupyter/labconfig/page_config.d/piezoavc.json && \
+	  install -D -m 644 $(SERVER_CONFIG) $(VENV)/etc/jupyter/jupyter_server_config.d/piezoavc.json && \
 	  $(VPY) -c 'import piezoavc; print("piezoavc imported from " + piezoavc.__file__)' && \
 	  touch $@)
 

@@ -7,9 +7,10 @@ as it comes; tornado leaves Nagle's algorithm on for a websocket unless the hand
 ``set_nodelay(True)``, which the Jupyter server does not. So the image, written while the
 segment of "busy" is not yet acknowledged, waits in the server's socket until the browser
 acknowledges it, and the browser delays its acknowledgement (Linux: up to 40 ms): measured
-in JupyterLab's slider test, the image reached the page 2-5 ms after the server wrote it
-for some moves and 26-44 ms after it for the others (median 10-32 ms, load 2-4), 3-4 ms
-with this extension (see ``jupyter-config/README.md``).
+in JupyterLab's slider test (``benchmarks/bench_lab_hops.py``), the image reached the page
+2-38 ms after the server wrote it, over 25 ms in a third of the moves (medians
+10.5 and 17.8 ms in two runs at load 4-7), 2.9 and 7.7 ms with this extension (see
+``jupyter-config/README.md``).
 
 The extension is enabled by ``jupyter-config/jupyter_server_config.d/piezoavc.json``
 (installed into the environment's ``etc/jupyter`` by a wheel or ``make venv``). It replaces

@@ -3,8 +3,8 @@
 The Jupyter server leaves Nagle's algorithm on for a kernel's websocket (tornado's default):
 a message written while the one before it is not yet acknowledged waits for the browser's
 delayed acknowledgement (up to 40 ms on Linux). A slider move's image comes a few
-milliseconds after the kernel's "busy": held that way, it reached the page 26-44 ms after
-the server wrote it in many moves. The extension sets ``TCP_NODELAY`` on every kernel
+milliseconds after the kernel's "busy": held that way, it reached the page up to 38 ms
+after the server wrote it (over 25 ms in a third of the moves). The extension sets ``TCP_NODELAY`` on every kernel
 websocket when it connects.
 """
 

@@ -8,7 +8,12 @@ visible points (``MarkerView._mask_data``) and style-sheet writes
 (``tests_browser``); here, with stand-in classes of the same shape, each kept value must be
 computed again whenever one of its inputs changes (a range, a model change event, a label
 that finished typesetting, a rebuilt spatial index, the frame), and the installation must
-be done once however often the callback runs.
+be done once however often the callback runs. The slider's own DOM update
+(``AbstractSliderView._update_slider`` / ``_update_title``: the handle by noUiSlider's
+``setHandle``, the value's text in its ``<span>``) and the read-out's text (``set_text``) are
+written in the next animation frame, once for all the values set before it, and fall back to
+BokehJS's own methods whenever anything but the value changed: checked here against stand-ins
+of the same shape too.
 """
 
 from __future__ import annotations
@@ -160,3 +165,175 @@ def test_without_bokehjs_nothing_is_installed():
         "{" + _QUIET_STYLES + _AXIS_SIZE + _KEPT_GEOMETRY + "process.stdout.write(JSON.stringify(typeof Bokeh));}"
     )
     assert out == "undefined"
+
+
+# ---------------------------------------------------------------- the slider's and the texts' DOM
+# (``_QUIET_SLIDERS``, ``_SET_TEXT``): written in the next animation frame, once for all the
+# values set before it; BokehJS's own method wherever the shortcut does not apply.
+
+DOM_STAND_INS = """
+class Text { constructor(data) { this.nodeType = 3; this.data = data; } }
+class Element {
+  constructor(...children) { this.nodeType = 1; this.childNodes = children; this.style = {display: ""}; this.html = 0; this.tips = []; }
+  get firstChild() { return this.childNodes.length ? this.childNodes[0] : null; }
+  get lastChild() { return this.childNodes.length ? this.childNodes[this.childNodes.length - 1] : null; }
+  set innerHTML(text) { this.html++; this.childNodes = text === "" ? [] : [new Text(text)]; }
+  get text() { return this.childNodes.map(n => n.nodeType === 3 ? n.data : n.text).join(""); }
+  querySelectorAll(selector) { return selector === ".noUi-tooltip" ? this.tips : []; }
+}
+const frames = [];
+globalThis.requestAnimationFrame = (callback) => { frames.push(callback); return frames.length; };
+const frame = () => { const now = frames.splice(0); for (const callback of now) callback(); return now.length; };
+class NoUiSlider {
+  constructor() { this.options = 0; this.handles = []; }
+  updateOptions(to, fire) { this.options++; this.value = to.start[0]; }
+  setHandle(i, value, fire) { this.handles.push([i, value, fire]); this.value = value; }
+}
+class AbstractSliderView {
+  constructor() {
+    this.model = {title: "gain g", show_value: true, value: 1, start: 0, end: 10, step: 0.5};
+    this._noUiSlider = new NoUiSlider(); this.slider_el = new Element(); this.is_destroyed = false;
+    this.original = {slider: 0, title: 0};
+    this.title_el = new Element(); this._update_title();
+  }
+  _calc_to() { const m = this.model; return {range: {min: m.start, max: m.end}, start: [m.value], step: m.step}; }
+  pretty(v) { return v.toFixed(2); }
+  contains_tex_string(text) { return text.includes("$$"); }
+  _update_slider() { this.original.slider++; this._noUiSlider.updateOptions(this._calc_to(), true); }
+  _update_title() {   // as BokehJS 3.9: emptied, then "title: " and a new <span> of the value
+    this.original.title++;
+    this.title_el.childNodes = [];
+    if (this.model.title) this.title_el.childNodes.push(new Text(this.model.title + ": "));
+    if (this.model.show_value) this.title_el.childNodes.push(new Element(new Text(this.pretty(this.model.value))));
+  }
+  set(value) { this.model.value = value; this._update_title(); this._update_slider(); }   // on_change(value)
+}
+class DivView {
+  constructor(model) { this.model = model; this.markup_el = new Element(); this.is_destroyed = false; }
+  contains_tex_string(text) { return text.includes("$$"); }
+}
+class Div {
+  constructor() { this._text = ""; this.render_as_text = false; this.events = 0; }
+  get text() { return this._text; }
+  set text(text) { this._text = text; this.events++; }   // BokehJS re-renders the Div on this event
+  setv(attrs, options) { this._text = attrs.text; if (!(options && options.silent)) this.events++; }
+}
+const VIEWS = new Map();
+globalThis.Bokeh = {
+  require: (name) => { if (name === "models/widgets/sliders/abstract_slider") return {AbstractSliderView};
+                       throw new Error("Cannot find module '" + name + "'"); },
+  index: {find_one: (model) => VIEWS.get(model) || null},
+};
+"""
+
+DOM_CHECKS = """
+const out = {};
+{
+  const view = new AbstractSliderView();
+  view._update_slider();                                   // the first update: BokehJS's own
+  out.first = [view.original.slider, view._noUiSlider.options];
+  view.set(2); view.set(3.5);                               // two values before the next frame
+  out.before_frame = [view._noUiSlider.handles.length, view.title_el.text, view.original.title, view.original.slider];
+  view.slider_el.tips = [{style: {display: "block"}}];      // shown while dragging
+  out.frames = frame();
+  out.after_frame = [view._noUiSlider.handles.map(h => [...h]), view.title_el.text, view.original.title, view.original.slider,
+                     view.slider_el.tips[0].style.display];
+  out.no_frame_left = frame();
+  view.model.end = 20; view._update_slider();                // a new range: BokehJS's own, at once
+  out.new_range = [view.original.slider, view._noUiSlider.options, frames.length];
+  view.set(4); frame(); out.after_range = [view._noUiSlider.handles.length, view._noUiSlider.value];
+  view.model.title = "phase"; view._update_title();         // a new title: BokehJS's own, at once
+  out.new_title = [view.original.title, view.title_el.text];
+  view.model.title = "$$x$$"; view._update_title(); view.set(5); frame();   // TeX: always BokehJS's own
+  out.tex = [view.original.title - out.new_title[0], view.title_el.text];
+  view.set(6); view.is_destroyed = true; frame();             // a view removed before its frame
+  out.destroyed = [view._noUiSlider.value];
+  const span = new AbstractSliderView(); span.title_el.childNodes.push(new Text("!"));   // another DOM
+  span._update_slider(); span.set(7); frame(); out.other_dom = [span.original.title, span.title_el.text];
+}
+{
+  const div = new Div(), view = new DivView(div); VIEWS.set(div, view);
+  set_text(div, "At x = 1: y = 2."); out.text_first = [div.text, view.markup_el.text, frames.length];
+  frame(); out.text_written = [view.markup_el.text, view.markup_el.html, div.events];
+  const node = view.markup_el.firstChild;
+  set_text(div, "At x = 2: y = 3."); set_text(div, "At x = 3: y = 4.");
+  out.text_pending = [div.text, view.markup_el.text];
+  frame(); out.text_coalesced = [view.markup_el.text, view.markup_el.html, view.markup_el.firstChild === node, div.events];
+  set_text(div, "At x = 3: y = 4."); out.unchanged = frames.length;
+  set_text(div, '<span class="a">b</span>'); frame(); out.markup = view.markup_el.html;
+  set_text(div, "a & b"); frame(); out.reference = view.markup_el.html;
+  set_text(div, "plain"); set_text(div, "$$x$$");            // TeX: the model's event, at once; nothing written later
+  out.tex_text = [div.events, frames.length];
+  frame(); out.tex_left = view.markup_el.text;
+  const bare = new Div(); set_text(bare, "no view"); out.no_view = [bare.text, bare.events];
+}
+out.installed = AbstractSliderView.prototype._update_slider.piezoavc_value_only === true;
+process.stdout.write(JSON.stringify(out));
+"""
+
+
+@pytest.fixture(scope="module")
+def dom_results():
+    from piezoavc.live.bokeh_figure import _QUIET_SLIDERS, _SET_TEXT
+
+    # installed twice, as each slider move's callback runs the code again (set_text is the
+    # callback's own function; the last definition is used)
+    return run_node(
+        "{" + DOM_STAND_INS + "{" + _QUIET_SLIDERS + "}{" + _QUIET_SLIDERS + "}" + _SET_TEXT + DOM_CHECKS + "}"
+    )
+
+
+def test_slider_value_is_written_once_in_the_next_frame(dom_results):
+    r = dom_results
+    assert r["first"] == [1, 1]
+    # nothing written during the moves; BokehJS's own methods not called for them
+    assert r["before_frame"] == [0, "gain g: 1.00", 1, 1]
+    assert r["frames"] == 1  # one animation frame requested for both moves
+    # one setHandle with the last value (the stepping and events are noUiSlider's), the value's
+    # text replaced in the kept span, the tooltip hidden as BokehJS's rebuilt one was
+    assert r["after_frame"] == [[[0, 3.5, True]], "gain g: 3.50", 1, 1, ""]
+    assert r["no_frame_left"] == 0
+
+
+def test_slider_falls_back_to_bokehjs_when_anything_else_changes(dom_results):
+    r = dom_results
+    assert r["new_range"] == [2, 2, 0]  # a new range: updateOptions at once, no frame requested
+    assert r["after_range"] == [2, 4]  # then the shortcut again, under the new range
+    assert r["new_title"] == [2, "phase: 4.00"]
+    assert r["tex"] == [2, "$$x$$: 5.00"]  # a TeX title: BokehJS's own method at each change
+    assert r["destroyed"] == [5]  # a view removed before its frame is not written
+    assert r["other_dom"] == [2, "gain g: 7.00"]  # a title of another shape: BokehJS's own method (rebuilt)
+
+
+def test_read_out_text_is_written_once_in_the_next_frame(dom_results):
+    r = dom_results
+    assert r["text_first"] == ["At x = 1: y = 2.", "", 1]  # the model at once, the element in the frame
+    assert r["text_written"] == ["At x = 1: y = 2.", 1, 0]  # innerHTML for the first text; no change event
+    assert r["text_pending"] == ["At x = 3: y = 4.", "At x = 1: y = 2."]
+    # the last text, written into the same text node (no innerHTML, no new node)
+    assert r["text_coalesced"] == ["At x = 3: y = 4.", 1, True, 0]
+    assert r["unchanged"] == 0
+    assert r["markup"] == 2 and r["reference"] == 3  # markup or a character reference: innerHTML
+
+
+def test_read_out_with_tex_or_without_view_is_set_as_usual(dom_results):
+    r = dom_results
+    assert r["tex_text"] == [1, 1]  # the model's change event (BokehJS typesets it)
+    assert r["tex_left"] == "a & b"  # the pending plain text is not written over it later
+    assert r["no_view"] == ["no view", 1]
+
+
+def test_slider_patch_installed_once(dom_results):
+    assert dom_results["installed"] is True
+
+
+def test_slider_patch_without_bokehjs_widgets_does_nothing():
+    from piezoavc.live.bokeh_figure import _QUIET_SLIDERS
+
+    out = run_node(
+        "{globalThis.Bokeh = {require: (name) => { throw new Error('Cannot find module ' + name); }};"
+        + _QUIET_SLIDERS
+        + "process.stdout.write(JSON.stringify('ok'));}"
+    )
+    assert out == "ok"
+    assert run_node("{" + _QUIET_SLIDERS + "process.stdout.write(JSON.stringify(typeof Bokeh));}") == "undefined"

@@ -68,9 +68,18 @@ const interp = (x, xs, ys) => {
 # the Div has no view (the document's first callbacks; no BokehJS, as in the tests run by
 # Node) or the text holds TeX, which BokehJS typesets, the text is set as usual. The Div's
 # view is looked up once (``Bokeh.index.find_one`` walks every view of the page) and kept
-# while it lives (a page-wide WeakMap keyed by the Div model).
+# while it lives (a page-wide WeakMap keyed by the Div model). A plain text (no markup, no
+# character reference: what ``innerHTML`` would parse into one text node) replaces the data
+# of the element's one text node instead, the same DOM without the HTML parser and without
+# a new node to style. The element is written in the next animation frame, once for all
+# the moves made before it (the model's text is set at once): BokehJS paints the plot in
+# that frame too (``request_paint``), so the read-out appears with the curves it
+# describes, and the browser lays out the page once for both. (A slider dragged with the
+# mouse moves in the frame's input events, before its animation frame callbacks: the text
+# appears in the same frame as before.)
 _SET_TEXT = """
 const DIV_VIEWS = globalThis.piezoavc_div_views || (globalThis.piezoavc_div_views = new WeakMap());
+const TEXTS = globalThis.piezoavc_texts || (globalThis.piezoavc_texts = {pending: new Map(), scheduled: false});
 const div_view = (div) => {
   let view = DIV_VIEWS.get(div);
   if (view == null || view.is_destroyed || view.model !== div) {
@@ -79,16 +88,42 @@ const div_view = (div) => {
   }
   return view;
 };
+const plain_view = (div, view, text) => view != null && view.markup_el != null && !div.render_as_text
+  && typeof view.contains_tex_string === "function" && !view.contains_tex_string(text);
+const write_text = (view, text) => {
+  const el = view.markup_el, node = el.firstChild;
+  if (node != null && node === el.lastChild && node.nodeType === 3 && text !== "" && !/[<&\\r\\0]/.test(text)) {
+    node.data = text;
+  } else {
+    el.innerHTML = text;
+  }
+};
+const write_texts = () => {
+  TEXTS.scheduled = false;
+  const pending = [...TEXTS.pending];
+  TEXTS.pending.clear();
+  for (const [div, view] of pending) {
+    if (!view.is_destroyed && view.model === div && plain_view(div, view, div.text)) write_text(view, div.text);
+  }
+};
 const set_text = (div, text) => {
   if (div.text === text) return;
   const view = div_view(div);
-  if (view == null || view.markup_el == null || div.render_as_text || typeof view.contains_tex_string !== "function"
-      || view.contains_tex_string(text)) {
+  if (!plain_view(div, view, text)) {
+    TEXTS.pending.delete(div);
     div.text = text;
     return;
   }
   div.setv({text}, {silent: true});
-  view.markup_el.innerHTML = text;
+  if (typeof requestAnimationFrame !== "function") {
+    write_text(view, text);
+    return;
+  }
+  TEXTS.pending.set(div, view);
+  if (!TEXTS.scheduled) {
+    TEXTS.scheduled = true;
+    requestAnimationFrame(write_texts);
+  }
 };
 """
 
@@ -275,6 +310,131 @@ if (typeof Bokeh !== "undefined" && typeof Bokeh.require === "function") {
     };
     _mask_data.piezoavc_kept = true;
     marker._mask_data = _mask_data;
+  }
+}
+"""
+
+
+# A slider's own update at each new value (BokehJS 3.9's ``AbstractSliderView``): on a value
+# change it calls noUiSlider's ``updateOptions`` with the whole range, which parses the
+# options again and removes and rebuilds the handle's tooltip element, and it empties the
+# title and builds its text and value ``<span>`` again, in the middle of the callback; the
+# browser then lays out, paints and composites the page for those nodes in the frame of
+# the move, and again for the plot that BokehJS paints in the next one. Here, while the
+# options other than the value are those last given to the same noUiSlider (range, step:
+# compared as JSON, only when they are plain data) and the slider has one handle, the value
+# is set with noUiSlider's ``setHandle`` (the same stepping, the same ``update`` and ``set``
+# events, which write the tooltip's text and the ARIA values; no animation, as after
+# ``updateOptions``) and the tooltip is hidden as the rebuilt one was; while the title and
+# ``show_value`` are unchanged and the title holds no TeX, only the value's text in the kept
+# ``<span>`` is replaced. Both are written in the next animation frame, once for all the
+# values set before it, with the plot's paint and the read-out's text (``_SET_TEXT``); a
+# reader's drag moves the handle itself (noUiSlider, in the input event). Any other case
+# (a first update, a new range or step, a range slider, another DOM, no animation frames)
+# runs BokehJS's own method at once. Installed once per page; without BokehJS (Node) or its
+# widgets it does nothing.
+_QUIET_SLIDERS = """
+if (typeof Bokeh !== "undefined" && typeof Bokeh.require === "function") {
+  let module = null;
+  try { module = Bokeh.require("models/widgets/sliders/abstract_slider"); } catch (error) { module = null; }
+  const proto = module == null || module.AbstractSliderView == null ? null : module.AbstractSliderView.prototype;
+  if (proto != null && typeof proto._update_slider === "function" && typeof proto._update_title === "function"
+      && !proto._update_slider.piezoavc_value_only) {
+    const plain = (v) => v === null || typeof v === "number" || typeof v === "string" || typeof v === "boolean"
+      || (Array.isArray(v) && v.every(plain))
+      || (typeof v === "object" && Object.getPrototypeOf(v) === Object.prototype && Object.values(v).every(plain));
+    const given = new WeakMap(), titles = new WeakMap(), later = new Map();
+    let scheduled = false;
+    const options_key = (view) => {
+      const rest = {...view._calc_to()};
+      delete rest.start;
+      return view._noUiSlider != null && plain(rest) ? JSON.stringify(rest) : null;
+    };
+    const handle_settable = (view) => {
+      const slider = view._noUiSlider, key = options_key(view);
+      return key !== null && given.get(slider) === key && view._calc_to().start.length === 1
+        && typeof slider.setHandle === "function" && view.slider_el != null;
+    };
+    const title_settable = (view) => {
+      const el = view.title_el, kept = titles.get(view);
+      return kept !== undefined && kept.el === el && kept.title === view.model.title && view.model.show_value === true
+        && el.childNodes.length === 2 && el.lastChild === kept.span && kept.span.childNodes.length === 1
+        && kept.span.firstChild.nodeType === 3 && el.style.display === "";
+    };
+    const update_slider_of = proto._update_slider, update_title_of = proto._update_title;
+    const update_slider_now = (view) => {
+      update_slider_of.call(view);
+      const key = options_key(view);
+      if (key !== null) given.set(view._noUiSlider, key);
+    };
+    const update_title_now = (view) => {
+      update_title_of.call(view);
+      const el = view.title_el, model = view.model, title = model.title, span = el == null ? null : el.lastChild;
+      if (span != null && model.show_value === true && typeof title === "string" && title.length > 0
+          && !view.contains_tex_string(title) && el.childNodes.length === 2 && span.nodeType === 1
+          && span.childNodes.length === 1 && span.firstChild.nodeType === 3) {
+        titles.set(view, {el, title, span});
+      } else {
+        titles.delete(view);
+      }
+    };
+    const write = (view, what) => {
+      if (what.handle) {
+        if (handle_settable(view)) {
+          view._noUiSlider.setHandle(0, view._calc_to().start[0], true);
+          for (const tip of view.slider_el.querySelectorAll(".noUi-tooltip")) if (tip.style.display !== "") tip.style.display = "";
+        } else {
+          update_slider_now(view);
+        }
+      }
+      if (what.title) {
+        if (title_settable(view)) {
+          const span = titles.get(view).span;
+          const pretty = view._calc_to().start.map((v) => view.pretty(v)).join(" .. ");
+          if (span.firstChild.data !== pretty) span.firstChild.data = pretty;
+        } else {
+          update_title_now(view);
+        }
+      }
+    };
+    const write_later = () => {
+      scheduled = false;
+      const pending = [...later];
+      later.clear();
+      for (const [view, what] of pending) if (!view.is_destroyed) write(view, what);
+    };
+    const defer = (view, part) => {
+      if (typeof requestAnimationFrame !== "function") {
+        write(view, {[part]: true});
+        return;
+      }
+      const what = later.get(view) || {handle: false, title: false};
+      what[part] = true;
+      later.set(view, what);
+      if (!scheduled) {
+        scheduled = true;
+        requestAnimationFrame(write_later);
+      }
+    };
+    const update_slider = function () {
+      if (handle_settable(this)) {
+        defer(this, "handle");
+      } else {
+        if (later.has(this)) later.get(this).handle = false;
+        update_slider_now(this);
+      }
+    };
+    const update_title = function () {
+      if (title_settable(this)) {
+        defer(this, "title");
+      } else {
+        if (later.has(this)) later.get(this).title = false;
+        update_title_now(this);
+      }
+    };
+    update_slider.piezoavc_value_only = true;
+    proto._update_slider = update_slider;
+    proto._update_title = update_title;
   }
 }
 """
@@ -543,6 +703,7 @@ def render(figure: LiveFigure, **given):
 {_QUIET_STYLES}
 {_AXIS_SIZE}
 {_KEPT_GEOMETRY}
+{_QUIET_SLIDERS}
 {_UPDATE_COLUMNS}
 {function.source}
 {gather}

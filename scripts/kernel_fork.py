@@ -11,8 +11,9 @@ notebook imports besides are imported by the kernel, as before.
 
 Two parts, one file:
 
-* the server, ``python scripts/kernel_fork.py --serve SOCKET`` (started and stopped by
-  :func:`fork_server`, in ``scripts/execute_book.py``): imports :data:`PRELOADED`, listens
+* the server, ``python scripts/kernel_fork.py --serve SOCKET MODULE...`` (started and
+  stopped by :func:`fork_server`, in ``scripts/execute_book.py``): imports the modules
+  given (:data:`PRELOADED`), listens
   on a Unix socket, forks a kernel for each request, tells the requester when its
   kernel ends, and kills the kernel if the requester goes away first;
 * the client, ``python scripts/kernel_fork.py -f CONNECTION_FILE``: the command of the
@@ -68,8 +69,9 @@ PRELOADED = (
 #: Variables a kernel's environment may have that the server's has not (or otherwise):
 #: jupyter_client's own, which only the kernel reads, at its start.
 KERNEL_ONLY = ("JPY_",)
-#: The ordinary kernel command (ipykernel's kernel spec), which the client falls back to.
-LAUNCHER = ("python", "-m", "ipykernel_launcher")
+#: The ordinary kernel command (ipykernel's kernel spec), which the client falls back to;
+#: jupyter_client runs a spec's ``python`` as its own interpreter, which started this client.
+LAUNCHER = ("-m", "ipykernel_launcher")
 
 
 def _differences(ours: dict, theirs: dict) -> list[str]:
@@ -120,23 +122,28 @@ def _kernel(request: dict, fds: list[int], listener: socket.socket, connections)
         os._exit(code)
 
 
-def serve(path: str) -> int:
-    """Import :data:`PRELOADED`, then fork a kernel for each request on the socket ``path``."""
+def serve(path: str, preload: tuple[str, ...] = PRELOADED) -> int:
+    """Import ``preload``, then fork a kernel for each request on the socket ``path``.
+
+    Says ``ready`` on its standard output once the imports are done, with what it holds
+    then (its threads, every imported module's name: JSON on the same line)."""
     import importlib
+    import threading
 
     ours, parent = dict(os.environ), os.getppid()
     # a terminate (fork_server's exit) ends the loop below: the kernels still running go too
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))
     # ipykernel sets this at its start when unset; matplotlib reads it at import
     os.environ.setdefault("MPLBACKEND", "module://matplotlib_inline.backend_inline")
-    for name in PRELOADED:
+    for name in preload:
         importlib.import_module(name)
     os.environ.clear()
     os.environ.update(ours)
     listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     listener.bind(path)
     listener.listen(16)
-    print("ready", flush=True)  # read by fork_server(): the libraries are imported
+    holds = {"threads": threading.active_count(), "modules": sorted(sys.modules)}
+    print("ready", json.dumps(holds), flush=True)  # read by fork_server(): the libraries are imported
     kernels: dict[socket.socket, int] = {}  # connection -> its kernel's pid
     try:
         while os.getppid() == parent:  # the one that started the server is gone: stop
@@ -203,7 +210,7 @@ def _reap(kernels: dict) -> None:
 
 # ------------------------------------------------------------------------ the client
 def _ordinary_kernel(args: list[str]) -> None:
-    os.execvp(LAUNCHER[0], [*LAUNCHER, *args])
+    os.execv(sys.executable, [sys.executable, *LAUNCHER, *args])
 
 
 def client(args: list[str]) -> int:
@@ -246,11 +253,20 @@ class fork_server:
     from its children) are forked: ``JUPYTER_PATH`` first gives the ``python3`` kernel
     spec whose command is the client, and :data:`SOCKET_ENV` the socket. Restores the
     environment and stops the server on exit. If the server does not start, says so and
-    leaves the environment as it was (ordinary kernels)."""
+    leaves the environment as it was (ordinary kernels).
 
-    def __init__(self):
+    ``preload``: the modules the server imports (:data:`PRELOADED`). Once started,
+    :attr:`threads` and :attr:`modules` are what the server held when it began to fork
+    (its thread count, the names of its imported modules)."""
+
+    def __init__(self, preload: tuple[str, ...] = PRELOADED):
+        if isinstance(preload, str) or not all(isinstance(name, str) and name for name in preload):
+            raise ValueError(f"preload must be a sequence of module names; got {preload!r}")
+        self.preload = tuple(preload)
         self.folder = None
         self.process = None
+        self.threads: int | None = None
+        self.modules: frozenset[str] = frozenset()
         self.saved: dict[str, str | None] = {}
 
     def __enter__(self):
@@ -277,12 +293,16 @@ class fork_server:
         # Python's os.environ (which jupyter_client gives its kernels), not the C library's,
         # which readline, once imported, extends with LINES and COLUMNS.
         self.process = subprocess.Popen(
-            [sys.executable, os.path.abspath(__file__), "--serve", str(path)],
+            [sys.executable, os.path.abspath(__file__), "--serve", str(path), *self.preload],
             stdout=subprocess.PIPE,
             text=True,
             env=dict(os.environ),
         )
-        if self.process.stdout.readline().strip() != "ready":
+        said, _, holds = self.process.stdout.readline().strip().partition(" ")
+        if said == "ready":
+            holds = json.loads(holds)
+            self.threads, self.modules = holds["threads"], frozenset(holds["modules"])
+        else:
             print("kernel_fork: the fork server did not start: ordinary kernels", file=sys.stderr)
             self.process.wait()
             self.process = None
@@ -308,5 +328,5 @@ class fork_server:
 
 if __name__ == "__main__":
     if sys.argv[1:2] == ["--serve"]:
-        sys.exit(serve(sys.argv[2]))
+        sys.exit(serve(sys.argv[2], tuple(sys.argv[3:])))
     sys.exit(client(sys.argv[1:]))

@@ -12,8 +12,6 @@ from __future__ import annotations
 import json
 import os
 import signal
-import subprocess
-import sys
 import time
 
 import pytest
@@ -175,29 +173,36 @@ def test_without_a_server_the_client_is_an_ordinary_kernel(server, tmp_path):
 
 
 def test_the_context_restores_the_environment(server):
-    # (inside the module's server: this one nests, and restores what that one set)
+    # (inside the module's server: this one nests, and restores what that one set; it
+    # imports one small module, so that its start is quick)
     before = {name: os.environ.get(name) for name in ("JUPYTER_PATH", kernel_fork.SOCKET_ENV)}
-    with kernel_fork.fork_server() as nested:
+    with kernel_fork.fork_server(preload=("colorsys",)) as nested:
         assert os.environ[kernel_fork.SOCKET_ENV] != before[kernel_fork.SOCKET_ENV]
         assert os.environ["JUPYTER_PATH"].endswith(before["JUPYTER_PATH"])
+        assert "colorsys" in nested.modules and "numpy" not in nested.modules
         process = nested.process
     assert {name: os.environ.get(name) for name in before} == before
     assert process.poll() is not None, "the server still runs after the context"
 
 
-def test_the_preloaded_modules_hook_into_nothing_and_start_no_thread():
-    """What must stay out of the server (it has no IPython at import time, and forks)."""
-    code = (
-        "import importlib, sys, threading, json\n"
-        f"for name in {kernel_fork.PRELOADED!r}: importlib.import_module(name)\n"
-        "print(json.dumps({'threads': threading.active_count(),"
-        " 'loaded': sorted(m for m in sys.modules if m.split('.')[0] in"
-        " ('piezoavc', 'ipywidgets', 'matplotlib_inline') or m in ('matplotlib.pyplot', 'ipykernel.kernelapp'))}))"
+def test_the_preloaded_modules_hook_into_nothing_and_start_no_thread(server):
+    """What must stay out of the server (it has no IPython at import time, and forks):
+    what the module's server held when it began to fork."""
+    assert set(kernel_fork.PRELOADED) <= server.modules
+    assert server.threads == 1
+    hooks = sorted(
+        m
+        for m in server.modules
+        if m.split(".")[0] in ("piezoavc", "ipywidgets", "matplotlib_inline")
+        or m in ("matplotlib.pyplot", "ipykernel.kernelapp")
     )
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    facts = json.loads(result.stdout)
-    assert facts["threads"] == 1
-    assert facts["loaded"] == []
+    assert hooks == []
+
+
+def test_preload_must_be_module_names():
+    for bad in ("numpy", ("numpy", ""), (3,)):
+        with pytest.raises(ValueError, match="preload"):
+            kernel_fork.fork_server(preload=bad)
 
 
 @pytest.mark.parametrize(

@@ -102,6 +102,9 @@ sphinx:
     # need no execution are read while scripts/execute_book.py executes the notebooks,
     # and each notebook page once it is in the cache (never executed a second time).
     sphinx_overlap: scripts
+    # scripts/sphinx_icons.py: the theme's icons from its icon font, without its 1.5 MB
+    # fontawesome.js on every page.
+    sphinx_icons: scripts
   # piezoavc.live.sphinx: one shared BokehJS in _static/bokeh/ for the live
   # (kernel-free) figures, loaded only by the pages that hold one.
   # sphinx.ext.autodoc + napoleon: book/api/*.md, from the numpydoc docstrings;

@@ -165,6 +165,27 @@ def test_one_bokehjs_in_the_build(book):
     assert copies == sorted([f"bokeh-{bokeh.__version__}.min.js", f"bokeh-widgets-{bokeh.__version__}.min.js"])
 
 
+FA_CLASS = re.compile(r"\bfa-[a-z0-9-]+")
+
+
+def test_icons_come_from_the_theme_font_without_its_script(book):
+    """scripts/sphinx_icons.py: no page loads the theme's fontawesome.js, and every Font
+    Awesome class a page uses is one the theme's style sheet draws (a glyph or a style),
+    so that each icon still shows without the script."""
+    css = (book / "_static" / "styles" / "pydata-sphinx-theme.css").read_text(encoding="utf-8")
+    assert "fa-solid-900.woff2" in css and (book / "_static/vendor/fontawesome/webfonts/fa-solid-900.woff2").is_file()
+    defined = set(re.findall(r"\.(fa-[a-z0-9-]+)(?=[:,.{\s])", css))
+    used, loading = set(), []
+    for page_path in PAGES:
+        html = (book / page_path).read_text(encoding="utf-8")
+        loading += [page_path for src in SCRIPT_SRC.findall(html) if "fontawesome" in src.lower()]
+        for classes in re.findall(r'class="([^"]*)"', html):
+            used.update(FA_CLASS.findall(classes))
+    assert not loading, f"pages that load fontawesome.js: {loading[:5]}"
+    assert "fa-bars" in used, "no theme icon found on the pages (the test would check nothing)"
+    assert used <= defined, f"icons that the theme's style sheet does not draw: {sorted(used - defined)}"
+
+
 # A page that asks for things outside the machine: by a host name, by a numeric address,
 # from a script (fetch), and (over file://) the localhost server, which a page of the
 # build folder must not need either.

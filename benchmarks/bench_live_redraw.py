@@ -201,6 +201,11 @@ def main(argv=None) -> None:
     parser.add_argument("--profile", action="append", default=[], help="CPU profile of this figure's moves")
     parser.add_argument("--trace", action="append", default=[], help="timeline trace of this figure's moves")
     parser.add_argument("--unminified", action="store_true", help="serve bokeh.js instead of bokeh.min.js")
+    parser.add_argument(
+        "--kept",
+        action="store_true",
+        help="open every page first and time each with the others still open (as the browser tests keep them)",
+    )
     args = parser.parse_args(argv)
     if not (os.path.isfile(CHROMIUM) and os.access(CHROMIUM, os.X_OK)):
         sys.exit(f"Chromium not found at {CHROMIUM} (Debian: apt-get install chromium)")
@@ -230,7 +235,8 @@ def main(argv=None) -> None:
                     "**/*",
                     lambda route: route.continue_() if route.request.url.startswith(url) else route.abort(),
                 )
-                for page_path, kind in pages:
+
+                def opened(page_path, kind):
                     page = context.new_page()
                     page.goto(f"{url}/{page_path}", wait_until="load", timeout=120_000)
                     page.wait_for_function(
@@ -239,6 +245,12 @@ def main(argv=None) -> None:
                         arg=kind,
                         timeout=120_000,
                     )
+                    return page
+
+                kept = [opened(page_path, kind) for page_path, kind in pages] if args.kept else None
+                for index, (page_path, kind) in enumerate(pages):
+                    page = kept[index] if kept else opened(page_path, kind)
+                    page.bring_to_front()
                     tag = page.evaluate(js["INSTALL"], kind)
                     page.evaluate(js["SET_AND_READ"], [tag["values"], ["x"]])
                     first = page.evaluate(js["SLIDERS"])[0]

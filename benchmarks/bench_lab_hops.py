@@ -39,24 +39,13 @@ import time
 from datetime import datetime
 from pathlib import Path
 
-CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
-CHROMIUM_ARGS = ["--no-sandbox", "--disable-background-networking", "--disable-gpu", "--no-first-run"]
+from bench_live_redraw import test_strings
 
-NOTEBOOK = {
-    "cells": [
-        {
-            "cell_type": "code",
-            "execution_count": None,
-            "id": "live",
-            "metadata": {},
-            "outputs": [],
-            "source": ["from piezoavc import live\n", "kernel_figure = live.explore(live.active_figure())"],
-        }
-    ],
-    "metadata": {"kernelspec": {"display_name": "Python 3 (ipykernel)", "language": "python", "name": "python3"}},
-    "nbformat": 4,
-    "nbformat_minor": 5,
-}
+ROOT = Path(__file__).resolve().parents[1]
+CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
+# The browser test's Chromium flags and notebook, read from its source (not copied).
+CHROMIUM_ARGS = test_strings(("CHROMIUM_ARGS",), ROOT / "tests_browser" / "conftest.py")["CHROMIUM_ARGS"]
+NOTEBOOK = test_strings(("NOTEBOOK",), ROOT / "tests_browser" / "test_jupyterlab.py")["NOTEBOOK"]
 
 # Jupyter server configuration (a Python file): logs every kernel websocket message.
 SERVER_HOOKS = r"""

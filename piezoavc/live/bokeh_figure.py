@@ -416,22 +416,18 @@ if (typeof Bokeh !== "undefined" && typeof Bokeh.require === "function") {
         requestAnimationFrame(write_later);
       }
     };
-    const update_slider = function () {
-      if (handle_settable(this)) {
-        defer(this, "handle");
+    // BokehJS's method for `part`: deferred while the shortcut applies, else at once (and a
+    // deferred write of that part, now stale, dropped)
+    const method = (part, settable, now) => function () {
+      if (settable(this)) {
+        defer(this, part);
       } else {
-        if (later.has(this)) later.get(this).handle = false;
-        update_slider_now(this);
+        if (later.has(this)) later.get(this)[part] = false;
+        now(this);
       }
     };
-    const update_title = function () {
-      if (title_settable(this)) {
-        defer(this, "title");
-      } else {
-        if (later.has(this)) later.get(this).title = false;
-        update_title_now(this);
-      }
-    };
+    const update_slider = method("handle", handle_settable, update_slider_now);
+    const update_title = method("title", title_settable, update_title_now);
     update_slider.piezoavc_value_only = true;
     proto._update_slider = update_slider;
     proto._update_title = update_title;

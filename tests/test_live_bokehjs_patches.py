@@ -242,6 +242,12 @@ const out = {};
   view.model.end = 20; view._update_slider();                // a new range: BokehJS's own, at once
   out.new_range = [view.original.slider, view._noUiSlider.options, frames.length];
   view.set(4); frame(); out.after_range = [view._noUiSlider.handles.length, view._noUiSlider.value];
+  // a value deferred, then a new range before the frame: updateOptions at once, and the
+  // deferred setHandle (stale) not written in the frame
+  view.set(4.5); view.model.end = 30; view._update_slider();
+  const handles_before_frame = view._noUiSlider.handles.length; frame();
+  out.stale_dropped = [view._noUiSlider.handles.length - handles_before_frame, view._noUiSlider.value];
+  view.set(4); frame();                                       // back to the value the checks below start from
   view.model.title = "phase"; view._update_title();         // a new title: BokehJS's own, at once
   out.new_title = [view.original.title, view.title_el.text];
   view.model.title = "$$x$$"; view._update_title(); view.set(5); frame();   // TeX: always BokehJS's own
@@ -299,6 +305,8 @@ def test_slider_falls_back_to_bokehjs_when_anything_else_changes(dom_results):
     r = dom_results
     assert r["new_range"] == [2, 2, 0]  # a new range: updateOptions at once, no frame requested
     assert r["after_range"] == [2, 4]  # then the shortcut again, under the new range
+    # a deferred value overtaken by a new range: written by updateOptions, not again in the frame
+    assert r["stale_dropped"] == [0, 4.5]
     assert r["new_title"] == [2, "phase: 4.00"]
     assert r["tex"] == [2, "$$x$$: 5.00"]  # a TeX title: BokehJS's own method at each change
     assert r["destroyed"] == [5]  # a view removed before its frame is not written
